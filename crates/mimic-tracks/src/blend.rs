@@ -1,0 +1,98 @@
+//! Blending of the active actions of one parameter (spec 7), as a sweep over
+//! the sampling instants in time order.
+
+use mimic_analysis::{AtomicAction, Blend, Time};
+
+use crate::curve::{Side, evaluate};
+
+/// The blended value and left limit of one parameter, evaluated at
+/// increasing instants.
+pub struct Sweep<'a> {
+    actions: &'a [AtomicAction],
+    /// Indices (into `actions`) of the active actions, by activation.
+    by_activation: Vec<usize>,
+    next_to_activate: usize,
+    /// Actions activated at or before the current instant and not yet ended.
+    live: Vec<usize>,
+    rest: f64,
+}
+
+impl<'a> Sweep<'a> {
+    /// A sweep over `members` (indices into `actions`, all on one parameter
+    /// with rest value `rest`).
+    pub fn new(actions: &'a [AtomicAction], members: &[usize], rest: f64) -> Sweep<'a> {
+        let mut by_activation: Vec<usize> = members
+            .iter()
+            .copied()
+            .filter(|&i| actions[i].active.is_some())
+            .collect();
+        by_activation.sort_by_key(|&i| (actions[i].active.map(|(act, _)| act), i));
+        Sweep {
+            actions,
+            by_activation,
+            next_to_activate: 0,
+            live: Vec::new(),
+            rest,
+        }
+    }
+
+    /// The value at `t` and the left limit at `t`. Instants must not decrease
+    /// from one call to the next.
+    pub fn at(&mut self, t: Time) -> (f64, f64) {
+        while let Some(&i) = self.by_activation.get(self.next_to_activate) {
+            match self.actions[i].active {
+                Some((act, _)) if act <= t => {
+                    self.live.push(i);
+                    self.next_to_activate += 1;
+                }
+                _ => break,
+            }
+        }
+        let actions = self.actions;
+        self.live
+            .retain(|&i| actions[i].active.is_some_and(|(_, end)| end >= t));
+        let value = self.blend(t, Side::At);
+        let left = self.blend(t, Side::Before);
+        (value, left)
+    }
+
+    fn blend(&self, t: Time, side: Side) -> f64 {
+        let actions = self.actions;
+        let in_set = |i: &usize| match actions[*i].active {
+            Some((act, end)) => match side {
+                Side::At => act <= t && t < end,
+                Side::Before => act < t && t <= end,
+            },
+            None => false,
+        };
+        // The overwriting action with the latest activation, ties to the
+        // later one in program order (`live` is ordered by both).
+        let overwrite = self
+            .live
+            .iter()
+            .filter(|i| in_set(i) && actions[**i].blend == Blend::Overwrite)
+            .max_by_key(|&&i| (actions[i].activation(), i));
+        if let Some(&i) = overwrite {
+            return evaluate(&actions[i], t, side);
+        }
+        let mut count = 0usize;
+        let mut sum = 0.0;
+        let mut offsets = 0.0;
+        let mut average = false;
+        for i in self.live.iter().filter(|i| in_set(i)) {
+            let action = &actions[*i];
+            let c = evaluate(action, t, side);
+            count += 1;
+            sum += c;
+            offsets += c - self.rest;
+            average |= action.blend == Blend::Average;
+        }
+        if count == 0 {
+            self.rest
+        } else if average {
+            sum / count as f64
+        } else {
+            self.rest + offsets
+        }
+    }
+}

@@ -1,0 +1,242 @@
+//! The sampling instants of one track (spec 8): every frame and every
+//! breakpoint in `[0, T]`, sorted and distinct.
+//!
+//! Frames and oscillation half periods are generated lazily, so that a huge
+//! frequency or rate is counted, and refused, without being materialised.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use mimic_analysis::{AtomicAction, Curve, Ratio, Time};
+
+/// A lazily generated progression `base + step(m)` for `m = first, first+1, ...`,
+/// up to `last` inclusive.
+#[derive(Clone, Debug)]
+struct Progression {
+    base: Time,
+    ratio: Ratio,
+    /// 1 for frames, 2 for half periods.
+    divisor: i64,
+    next: i64,
+    last: Time,
+}
+
+impl Progression {
+    fn instant(&self, m: i64) -> Option<Time> {
+        self.ratio
+            .nth_step(m, self.divisor)
+            .and_then(|step| self.base.checked_add(step))
+    }
+
+    /// A progression of the instants in `[from, to]`.
+    fn new(base: Time, ratio: Ratio, divisor: i64, from: Time, to: Time) -> Progression {
+        let mut first = 0i64;
+        if from > base {
+            // Start a little before `from` and walk up to the first instant in range.
+            let estimate = ratio.steps_within(from.saturating_sub(base), divisor) - 1.0;
+            first = estimate.clamp(0.0, i64::MAX as f64 / 4.0) as i64;
+        }
+        let mut progression = Progression {
+            base,
+            ratio,
+            divisor,
+            next: first,
+            last: to,
+        };
+        while let Some(t) = progression.instant(progression.next) {
+            if t >= from {
+                break;
+            }
+            progression.next += 1;
+        }
+        progression
+    }
+
+    /// An upper bound of the number of instants left, as `f64`.
+    fn estimate(&self) -> f64 {
+        match self.instant(self.next) {
+            Some(t) if t <= self.last => {
+                self.ratio
+                    .steps_within(self.last.saturating_sub(t), self.divisor)
+                    + 2.0
+            }
+            _ => 0.0,
+        }
+    }
+
+    fn pop(&mut self) -> Option<Time> {
+        let t = self.instant(self.next)?;
+        if t > self.last {
+            return None;
+        }
+        self.next = self.next.checked_add(1)?;
+        Some(t)
+    }
+}
+
+/// The sorted distinct sampling instants of one parameter's track.
+#[derive(Clone, Debug)]
+pub struct Instants {
+    /// Discrete breakpoints, sorted and deduplicated.
+    points: Vec<Time>,
+    cursor: usize,
+    /// Frames and half periods.
+    progressions: Vec<Progression>,
+    /// The next instant of every progression, smallest first.
+    heap: BinaryHeap<Reverse<(Time, usize)>>,
+    last: Option<Time>,
+}
+
+impl Instants {
+    /// The instants of the track of the actions `actions` (all on one
+    /// parameter) in a program of length `duration` sampled at `rate`.
+    pub fn new<'a>(
+        actions: impl IntoIterator<Item = &'a AtomicAction>,
+        duration: Time,
+        rate: Ratio,
+    ) -> Instants {
+        let mut points = vec![Time::ZERO, duration];
+        let mut progressions = vec![Progression::new(Time::ZERO, rate, 1, Time::ZERO, duration)];
+        for action in actions {
+            breakpoints(action, &mut points);
+            if let Curve::Oscillation { frequency, .. } = &action.curve {
+                let to = action.end.min(duration);
+                if action.start < to {
+                    progressions.push(Progression::new(
+                        action.start,
+                        *frequency,
+                        2,
+                        Time::ZERO,
+                        to,
+                    ));
+                }
+            }
+        }
+        points.retain(|t| Time::ZERO <= *t && *t <= duration);
+        points.sort_unstable();
+        points.dedup();
+        let mut instants = Instants {
+            points,
+            cursor: 0,
+            heap: BinaryHeap::with_capacity(progressions.len()),
+            progressions,
+            last: None,
+        };
+        for index in 0..instants.progressions.len() {
+            instants.refill(index);
+        }
+        instants
+    }
+
+    fn refill(&mut self, index: usize) {
+        if let Some(t) = self.progressions[index].pop() {
+            self.heap.push(Reverse((t, index)));
+        }
+    }
+
+    /// An upper bound of the number of instants, cheap to compute.
+    pub fn estimate(&self) -> f64 {
+        let pending: f64 = self.progressions.iter().map(Progression::estimate).sum();
+        (self.points.len() - self.cursor) as f64 + self.heap.len() as f64 + pending
+    }
+}
+
+impl Iterator for Instants {
+    type Item = Time;
+
+    fn next(&mut self) -> Option<Time> {
+        loop {
+            let from_points = self.points.get(self.cursor).copied();
+            let from_heap = self.heap.peek().map(|Reverse((t, _))| *t);
+            let t = match (from_points, from_heap) {
+                (None, None) => return None,
+                (Some(p), Some(h)) if h < p => self.pop_heap(),
+                (Some(p), _) => {
+                    self.cursor += 1;
+                    p
+                }
+                (None, Some(_)) => self.pop_heap(),
+            };
+            if self.last != Some(t) {
+                self.last = Some(t);
+                return Some(t);
+            }
+        }
+    }
+}
+
+impl Instants {
+    fn pop_heap(&mut self) -> Time {
+        match self.heap.pop() {
+            Some(Reverse((t, index))) => {
+                self.refill(index);
+                t
+            }
+            None => Time::ZERO,
+        }
+    }
+}
+
+/// Pushes the discrete breakpoints of one action: start, activation, end,
+/// connect-hold end, phase edges and keyframe times.
+fn breakpoints(action: &AtomicAction, out: &mut Vec<Time>) {
+    let a = action.start;
+    out.push(a);
+    out.push(action.end);
+    out.push(action.activation());
+    if let Some((_, active_end)) = action.active {
+        out.push(active_end);
+    }
+    match &action.curve {
+        Curve::Fade { fade_in, hold, .. } => {
+            let p1 = a.saturating_add(*fade_in);
+            out.push(p1);
+            out.push(p1.saturating_add(*hold));
+        }
+        Curve::Keyframes { times, .. } => {
+            out.extend(times.iter().map(|&k| a.saturating_add(k)));
+        }
+        Curve::Oscillation { .. } => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mimic_analysis::{Blend, Shape};
+
+    fn oscillation(start: i64, end: i64, frequency: Ratio) -> AtomicAction {
+        AtomicAction {
+            parameter: "jaw".into(),
+            entry: 0,
+            start: Time::from_secs(start),
+            end: Time::from_secs(end),
+            shape: Shape::Sin,
+            blend: Blend::Add,
+            curve: Curve::Oscillation {
+                min: 0.0,
+                max: 1.0,
+                frequency,
+            },
+            active: Some((Time::from_secs(start), Time::from_secs(end))),
+        }
+    }
+
+    #[test]
+    fn merges_frames_breakpoints_and_half_periods() {
+        // Rate 1 Hz over 3 s; an oscillation of period 1.5 s from -1 s to 2 s.
+        let osc = oscillation(-1, 2, Ratio::new(2, 3).unwrap());
+        let instants: Vec<i64> = Instants::new([&osc], Time::from_secs(3), Ratio::new(1, 1).unwrap())
+            .map(|t| t.nanos() / 250_000_000)
+            .collect();
+        // Half periods at -1, -0.25, 0.5, 1.25, 2.0 s.
+        assert_eq!(instants, vec![0, 2, 4, 5, 8, 12]);
+    }
+
+    #[test]
+    fn huge_frequencies_are_estimated_not_generated() {
+        let osc = oscillation(0, 10, Ratio::new(1_000_000_000_000, 1).unwrap());
+        let instants = Instants::new([&osc], Time::from_secs(10), Ratio::new(60, 1).unwrap());
+        assert!(instants.estimate() > 1e13);
+    }
+}
