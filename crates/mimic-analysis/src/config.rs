@@ -184,8 +184,8 @@ impl Config {
             range: range.map(|r| (r.start, r.end)),
             message,
         };
-        let file: ProjectFile = toml::from_str(text)
-            .map_err(|e| error(e.message().to_string(), e.span()))?;
+        let file: ProjectFile =
+            toml::from_str(text).map_err(|e| error(e.message().to_string(), e.span()))?;
         let mut config = Config {
             source: path.map(Path::to_path_buf),
             ..Config::default()
@@ -201,7 +201,10 @@ impl Config {
         }
         if let Some(rate) = file.rate {
             if rate.is_nan() || rate <= 0.0 || rate.is_infinite() {
-                return Err(error(format!("`rate` must be a positive number, not {rate}"), None));
+                return Err(error(
+                    format!("`rate` must be a positive number, not {rate}"),
+                    None,
+                ));
             }
             config.rate = decimal_of(rate);
         }
@@ -215,9 +218,8 @@ impl Config {
             config.tolerance = Some(tolerance);
         }
         for (name, value) in file.constants {
-            let decimal = decimal_of(value).ok_or_else(|| {
-                error(format!("constant `{name}` is not a finite number"), None)
-            })?;
+            let decimal = decimal_of(value)
+                .ok_or_else(|| error(format!("constant `{name}` is not a finite number"), None))?;
             config.constants.insert(name.into(), decimal);
         }
         Ok(config)
@@ -257,9 +259,17 @@ mod tests {
         assert_eq!(arkit.parameters.len(), 52);
         assert_eq!(arkit.parameters["jawOpen"].max, Some(1.0));
         for name in builtin_profile_names() {
-            assert!(!builtin_profile(name).unwrap().parameters.is_empty(), "{name}");
+            assert!(
+                !builtin_profile(name).unwrap().parameters.is_empty(),
+                "{name}"
+            );
         }
-        assert!(builtin_profile("paper").unwrap().parameters.contains_key("jaw"));
+        assert!(
+            builtin_profile("paper")
+                .unwrap()
+                .parameters
+                .contains_key("jaw")
+        );
     }
 
     #[test]
@@ -282,7 +292,11 @@ mod tests {
     #[test]
     fn bad_project_files_are_errors() {
         let err = Config::from_project_toml("profile = \"nope\"", None).unwrap_err();
-        assert!(err.message.contains("unknown profile `nope`"), "{}", err.message);
+        assert!(
+            err.message.contains("unknown profile `nope`"),
+            "{}",
+            err.message
+        );
         let err = Config::from_project_toml("rate = -1", None).unwrap_err();
         assert!(err.message.contains("rate"));
         let err = Config::from_project_toml("frobnicate = 1", None).unwrap_err();

@@ -23,7 +23,10 @@ pub fn resolve_levels(
     let mut by_parameter: HashMap<Name, Vec<usize>> = HashMap::new();
     for (i, action) in program.actions.iter().enumerate() {
         if action.duration() > Time::ZERO {
-            by_parameter.entry(action.parameter.clone()).or_default().push(i);
+            by_parameter
+                .entry(action.parameter.clone())
+                .or_default()
+                .push(i);
         }
     }
     for candidates in by_parameter.values_mut() {
@@ -32,11 +35,19 @@ pub fn resolve_levels(
     let mut targets = vec![false; program.actions.len()];
     let mut nexts: Vec<Option<usize>> = vec![None; program.actions.len()];
     for (i, action) in program.actions.iter().enumerate() {
-        let Curve::Fade { connect: true, fade_in, hold, .. } = &action.curve else {
+        let Curve::Fade {
+            connect: true,
+            fade_in,
+            hold,
+            ..
+        } = &action.curve
+        else {
             continue;
         };
         let after = action.start.saturating_add(*fade_in).saturating_add(*hold);
-        let candidates = by_parameter.get(&action.parameter).map_or(&[][..], Vec::as_slice);
+        let candidates = by_parameter
+            .get(&action.parameter)
+            .map_or(&[][..], Vec::as_slice);
         let first = candidates.partition_point(|&c| program.actions[c].activation() < after);
         let next = candidates[first..].iter().copied().find(|&c| c != i);
         match next {
@@ -67,7 +78,13 @@ pub fn resolve_levels(
         let duration = action.duration();
         let start = action.start;
         action.active = match &mut action.curve {
-            Curve::Fade { from, value, to, next, .. } => {
+            Curve::Fade {
+                from,
+                value,
+                to,
+                next,
+                ..
+            } => {
                 *from = if targets[i] { *value } else { rest };
                 *next = nexts[i];
                 *to = nexts[i].map_or(rest, |n| start_levels[n]);

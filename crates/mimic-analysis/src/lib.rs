@@ -28,6 +28,7 @@ use mimic_syntax::ast;
 pub use config::Config;
 pub use diagnostic::{Code, Diagnostic, Related, Severity};
 pub use lines::LineIndex;
+pub use mimic_syntax::number::Decimal;
 pub use names::{DefKind, Definition, Definitions, Use};
 pub use ratio::Ratio;
 pub use resolved::{
@@ -76,7 +77,12 @@ impl Analysis {
 }
 
 /// Analyses a parsed program.
-pub fn analyze(text: &str, parse: &Parse, config: &Config, loader: &dyn ExpressionLoader) -> Analysis {
+pub fn analyze(
+    text: &str,
+    parse: &Parse,
+    config: &Config,
+    loader: &dyn ExpressionLoader,
+) -> Analysis {
     let mut diagnostics: Vec<Diagnostic> = parse.errors().iter().map(Diagnostic::from).collect();
     let file = parse.tree();
     let lines = LineIndex::new(text);
@@ -85,7 +91,8 @@ pub fn analyze(text: &str, parse: &Parse, config: &Config, loader: &dyn Expressi
     let mut load = |x: &ast::XprDef, diagnostics: &mut Vec<Diagnostic>| {
         load_expression(x, config, loader, diagnostics, &mut expression_files)
     };
-    let definitions = names::collect_definitions(&file, &is_profile_parameter, &mut load, &mut diagnostics);
+    let definitions =
+        names::collect_definitions(&file, &is_profile_parameter, &mut load, &mut diagnostics);
     let lowered = lower::Lowerer::new(config, &definitions, &mut diagnostics).lower_file(&file);
     let on_cycle = names::check_uses(&definitions, &lowered.uses, &mut diagnostics);
     let levels_of = |def: usize| match &definitions.list[def].kind {
@@ -95,10 +102,15 @@ pub fn analyze(text: &str, parse: &Parse, config: &Config, loader: &dyn Expressi
             .collect(),
         DefKind::Macro { .. } => Vec::new(),
     };
-    let mut program = timing::Resolver::new(&lowered, &definitions, &on_cycle, &lines, &mut diagnostics)
-        .resolve(&levels_of);
+    let mut program =
+        timing::Resolver::new(&lowered, &definitions, &on_cycle, &lines, &mut diagnostics)
+            .resolve(&levels_of);
     if let Some(program) = &mut program {
-        connect::resolve_levels(program, &|p| config.parameter_info(p).rest, &mut diagnostics);
+        connect::resolve_levels(
+            program,
+            &|p| config.parameter_info(p).rest,
+            &mut diagnostics,
+        );
         for action in &program.actions {
             program
                 .parameters
@@ -133,8 +145,12 @@ fn load_expression(
         Ok(text) => text,
         Err(why) => {
             diagnostics.push(
-                Diagnostic::error(Code::XprUnreadable, range, format!("cannot read `{path}`: {why}"))
-                    .with_help("the path is relative to the folder of this program"),
+                Diagnostic::error(
+                    Code::XprUnreadable,
+                    range,
+                    format!("cannot read `{path}`: {why}"),
+                )
+                .with_help("the path is relative to the folder of this program"),
             );
             return Vec::new();
         }

@@ -3,9 +3,9 @@
 //! Each syntax node is lowered and checked once, however often a macro is
 //! expanded later.
 
+use mimic_syntax::SyntaxToken;
 use mimic_syntax::ast::{self, AstNode};
 use mimic_syntax::number::Decimal;
-use mimic_syntax::SyntaxToken;
 
 use crate::config::Config;
 use crate::diagnostic::{Code, Diagnostic};
@@ -97,7 +97,11 @@ pub struct Lowerer<'a> {
 
 impl<'a> Lowerer<'a> {
     /// A lowerer for one program.
-    pub fn new(config: &'a Config, defs: &'a Definitions, diagnostics: &'a mut Vec<Diagnostic>) -> Self {
+    pub fn new(
+        config: &'a Config,
+        defs: &'a Definitions,
+        diagnostics: &'a mut Vec<Diagnostic>,
+    ) -> Self {
         Lowerer {
             config,
             defs,
@@ -135,7 +139,12 @@ impl<'a> Lowerer<'a> {
         self.lowered
     }
 
-    fn check_params(&mut self, list: Option<&ast::ParamList>, position: Position, in_sequence: bool) -> Params {
+    fn check_params(
+        &mut self,
+        list: Option<&ast::ParamList>,
+        position: Position,
+        in_sequence: bool,
+    ) -> Params {
         ParamChecker {
             config: self.config,
             diagnostics: self.diagnostics,
@@ -144,7 +153,11 @@ impl<'a> Lowerer<'a> {
     }
 
     fn push(&mut self, kind: NodeKind, params: Params, range: (u32, u32)) -> NodeId {
-        self.lowered.nodes.push(Node { kind, params, range });
+        self.lowered.nodes.push(Node {
+            kind,
+            params,
+            range,
+        });
         self.lowered.nodes.len() - 1
     }
 
@@ -154,7 +167,14 @@ impl<'a> Lowerer<'a> {
             .actions()
             .map(|action| self.lower_action(&action, sequence))
             .collect();
-        let id = self.push(NodeKind::Group { sequence, children: Vec::new() }, params, range);
+        let id = self.push(
+            NodeKind::Group {
+                sequence,
+                children: Vec::new(),
+            },
+            params,
+            range,
+        );
         for &child in &children {
             if sequence && self.lowered.is_elastic(child) {
                 let node = &mut self.lowered.nodes[child];
@@ -197,7 +217,9 @@ impl<'a> Lowerer<'a> {
                     });
                     let (position, kind) = match definition.kind {
                         DefKind::Macro { .. } => (Position::Macro, NodeKind::Macro(def)),
-                        DefKind::Expression { .. } => (Position::Expression, NodeKind::Expression(def)),
+                        DefKind::Expression { .. } => {
+                            (Position::Expression, NodeKind::Expression(def))
+                        }
                     };
                     let params = self.check_params(list.as_ref(), position, in_sequence);
                     return self.push(kind, params, range);
@@ -256,8 +278,11 @@ impl<'a> Lowerer<'a> {
                         Diagnostic::error(
                             Code::KeyframesOnDefinition,
                             token_range(&name),
-                            format!("`{}` is a definition, not an animation parameter; \
-                                     only a parameter takes keyframes", def.name),
+                            format!(
+                                "`{}` is a definition, not an animation parameter; \
+                                     only a parameter takes keyframes",
+                                def.name
+                            ),
                         )
                         .with_help(format!("use it as `{}<...>;`", def.name)),
                     );
@@ -266,10 +291,15 @@ impl<'a> Lowerer<'a> {
                 let Some(parameter) = self.parameter(&name) else {
                     return self.push(NodeKind::Invalid, Params::default(), range);
                 };
-                let params = self.check_params(k.params().as_ref(), Position::Keyframes, in_sequence);
+                let params =
+                    self.check_params(k.params().as_ref(), Position::Keyframes, in_sequence);
                 match k.keyframes().and_then(|keys| self.keyframes(&keys, range)) {
                     Some((times, values)) => self.push(
-                        NodeKind::Keyframes { parameter, times, values },
+                        NodeKind::Keyframes {
+                            parameter,
+                            times,
+                            values,
+                        },
                         params,
                         range,
                     ),
@@ -313,7 +343,9 @@ impl<'a> Lowerer<'a> {
                 Diagnostic::error(
                     Code::FadeWithoutValue,
                     range,
-                    format!("the fade of `{parameter}` needs a `value`: the level it fades to and holds"),
+                    format!(
+                        "the fade of `{parameter}` needs a `value`: the level it fades to and holds"
+                    ),
                 )
                 .with_help("add `value=NUMBER`"),
             );
@@ -321,14 +353,27 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn check_oscillation(&mut self, params: &mut Params, names: &[ParamName], parameter: &str, range: (u32, u32)) {
+    fn check_oscillation(
+        &mut self,
+        params: &mut Params,
+        names: &[ParamName],
+        parameter: &str,
+        range: (u32, u32),
+    ) {
         let missing: Vec<&str> = [("min", params.min), ("max", params.max)]
             .into_iter()
-            .filter(|(n, v)| v.is_none() && !names.contains(&ParamName::from_word(n).unwrap_or(ParamName::Connect)))
+            .filter(|(n, v)| {
+                v.is_none()
+                    && !names.contains(&ParamName::from_word(n).unwrap_or(ParamName::Connect))
+            })
             .map(|(n, _)| n)
             .collect();
         if !missing.is_empty() {
-            let list = missing.iter().map(|m| format!("`{m}=NUMBER`")).collect::<Vec<_>>().join(" and ");
+            let list = missing
+                .iter()
+                .map(|m| format!("`{m}=NUMBER`"))
+                .collect::<Vec<_>>()
+                .join(" and ");
             self.diagnostics.push(
                 Diagnostic::error(
                     Code::MissingRange,
@@ -347,8 +392,10 @@ impl<'a> Lowerer<'a> {
             } else {
                 format!("the oscillation of `{parameter}` needs `freq` (Hz) or `period` (seconds)")
             };
-            self.diagnostics
-                .push(Diagnostic::error(Code::FrequencyCount, range, message).with_help("e.g. `period=2`"));
+            self.diagnostics.push(
+                Diagnostic::error(Code::FrequencyCount, range, message)
+                    .with_help("e.g. `period=2`"),
+            );
             params.invalid = true;
         }
         if let (Some(min), Some(max)) = (params.min, params.max)
@@ -367,23 +414,25 @@ impl<'a> Lowerer<'a> {
     }
 
     /// Checks and reads keyframes (spec 6.4).
-    fn keyframes(&mut self, keys: &ast::Keyframes, range: (u32, u32)) -> Option<(Vec<Time>, Vec<f64>)> {
+    fn keyframes(
+        &mut self,
+        keys: &ast::Keyframes,
+        range: (u32, u32),
+    ) -> Option<(Vec<Time>, Vec<f64>)> {
         let time_tokens = keys.times();
         let value_tokens = keys.values();
         let keys_range = node_range(keys.syntax());
         let mut ok = true;
         if time_tokens.len() != value_tokens.len() {
-            self.diagnostics.push(
-                Diagnostic::error(
-                    Code::KeyCountMismatch,
-                    keys_range,
-                    format!(
-                        "{} keyframe times but {} values; give one value per time",
-                        time_tokens.len(),
-                        value_tokens.len()
-                    ),
+            self.diagnostics.push(Diagnostic::error(
+                Code::KeyCountMismatch,
+                keys_range,
+                format!(
+                    "{} keyframe times but {} values; give one value per time",
+                    time_tokens.len(),
+                    value_tokens.len()
                 ),
-            );
+            ));
             ok = false;
         } else if time_tokens.len() < 2 {
             self.diagnostics.push(

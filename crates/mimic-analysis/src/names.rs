@@ -12,7 +12,10 @@ use crate::xpr::Level;
 
 /// The closest name to `word` among `candidates`, when one is close enough
 /// to be a likely typo.
-pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
+pub fn did_you_mean<'a>(
+    word: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<String> {
     let limit = (word.chars().count() / 3).max(1);
     candidates
         .into_iter()
@@ -119,13 +122,13 @@ pub fn collect_definitions(
             );
         } else {
             if is_profile_parameter(&name) {
-                diagnostics.push(
-                    Diagnostic::error(
-                        Code::DefinitionShadowsParameter,
-                        name_range,
-                        format!("`{name}` is an animation parameter of the profile; choose another name"),
+                diagnostics.push(Diagnostic::error(
+                    Code::DefinitionShadowsParameter,
+                    name_range,
+                    format!(
+                        "`{name}` is an animation parameter of the profile; choose another name"
                     ),
-                );
+                ));
             }
             defs.by_name.insert(name.clone(), id);
         }
@@ -154,7 +157,11 @@ pub struct Use {
 /// Reports recursive macros (each cycle once, at its first definition, with
 /// the uses along the cycle) and unused definitions. Returns, per
 /// definition, whether it lies on a cycle.
-pub fn check_uses(defs: &Definitions, uses: &[Use], diagnostics: &mut Vec<Diagnostic>) -> Vec<bool> {
+pub fn check_uses(
+    defs: &Definitions,
+    uses: &[Use],
+    diagnostics: &mut Vec<Diagnostic>,
+) -> Vec<bool> {
     let n = defs.list.len();
     let mut edges: Vec<Vec<&Use>> = vec![Vec::new(); n];
     let mut used = vec![false; n];
@@ -205,7 +212,10 @@ pub fn check_uses(defs: &Definitions, uses: &[Use], diagnostics: &mut Vec<Diagno
                     stack.push((edge.def, 0, Some(edge)));
                 }
                 Mark::Open => {
-                    let start = stack.iter().position(|(d, _, _)| *d == edge.def).unwrap_or(0);
+                    let start = stack
+                        .iter()
+                        .position(|(d, _, _)| *d == edge.def)
+                        .unwrap_or(0);
                     let members: Vec<DefId> = stack[start..].iter().map(|(d, _, _)| *d).collect();
                     for &m in &members {
                         on_cycle[m] = true;
@@ -224,7 +234,10 @@ pub fn check_uses(defs: &Definitions, uses: &[Use], diagnostics: &mut Vec<Diagno
                     .with_help("a macro cannot use itself, directly or through other macros");
                     for (_, _, via) in &stack[start + 1..] {
                         if let Some(via) = via {
-                            d = d.with_related(via.range, format!("uses `{}` here", defs.list[via.def].name));
+                            d = d.with_related(
+                                via.range,
+                                format!("uses `{}` here", defs.list[via.def].name),
+                            );
                         }
                     }
                     d = d.with_related(edge.range, format!("uses `{}` here", head.name));
@@ -244,7 +257,10 @@ mod tests {
     #[test]
     fn suggests_close_names() {
         assert_eq!(did_you_mean("jwa", ["jaw", "eyelid"]), Some("jaw".into()));
-        assert_eq!(did_you_mean("eyelid_rigth", ["eyelid_right", "jaw"]), Some("eyelid_right".into()));
+        assert_eq!(
+            did_you_mean("eyelid_rigth", ["eyelid_right", "jaw"]),
+            Some("eyelid_right".into())
+        );
         assert_eq!(did_you_mean("zzz", ["jaw"]), None);
     }
 }

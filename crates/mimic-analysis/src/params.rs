@@ -58,8 +58,25 @@ pub enum ValueRule {
 
 /// Every parameter name, in the order of the spec's table.
 pub const PARAM_NAMES: [&str; 19] = [
-    "left", "right", "in", "hold", "out", "value", "connect", "duration", "freq", "period", "min",
-    "max", "linear", "sin", "log", "exp", "add", "average", "overwrite",
+    "left",
+    "right",
+    "in",
+    "hold",
+    "out",
+    "value",
+    "connect",
+    "duration",
+    "freq",
+    "period",
+    "min",
+    "max",
+    "linear",
+    "sin",
+    "log",
+    "exp",
+    "add",
+    "average",
+    "overwrite",
 ];
 
 impl ParamName {
@@ -99,7 +116,11 @@ impl ParamName {
     pub fn is_fade(self) -> bool {
         matches!(
             self,
-            ParamName::In | ParamName::Hold | ParamName::Out | ParamName::Value | ParamName::Connect
+            ParamName::In
+                | ParamName::Hold
+                | ParamName::Out
+                | ParamName::Value
+                | ParamName::Connect
         )
     }
 
@@ -107,7 +128,11 @@ impl ParamName {
     pub fn is_oscillation(self) -> bool {
         matches!(
             self,
-            ParamName::Min | ParamName::Max | ParamName::Freq | ParamName::Period | ParamName::Duration
+            ParamName::Min
+                | ParamName::Max
+                | ParamName::Freq
+                | ParamName::Period
+                | ParamName::Duration
         )
     }
 
@@ -163,7 +188,9 @@ impl Position {
     /// What may stand there, for messages.
     pub fn allowed_list(self) -> &'static str {
         match self {
-            Position::Fade => "left/right, in, hold, out, value, connect, a shape and a blending mode",
+            Position::Fade => {
+                "left/right, in, hold, out, value, connect, a shape and a blending mode"
+            }
             Position::Oscillation => {
                 "left/right, duration, freq or period, min, max, a shape and a blending mode"
             }
@@ -283,7 +310,12 @@ impl ParamChecker<'_> {
 
     /// Checks `list` standing on `position`; `in_sequence` tells whether the
     /// action stands directly in a sequence.
-    pub fn check(&mut self, list: Option<&ParamList>, position: Position, in_sequence: bool) -> Params {
+    pub fn check(
+        &mut self,
+        list: Option<&ParamList>,
+        position: Position,
+        in_sequence: bool,
+    ) -> Params {
         let mut params = Params::default();
         let Some(list) = list else {
             return params;
@@ -322,14 +354,21 @@ impl ParamChecker<'_> {
                         range,
                         format!("`{word}` is not allowed on {}", position.describe()),
                     )
-                    .with_help(format!("{} takes {}", position.describe(), position.allowed_list())),
+                    .with_help(format!(
+                        "{} takes {}",
+                        position.describe(),
+                        position.allowed_list()
+                    )),
                 );
                 params.invalid = true;
                 continue;
             }
             if let Some(&(_, first)) = seen.iter().find(|(n, _)| same_slot(*n, name)) {
                 let (code, message) = match name {
-                    ParamName::Shape(_) => (Code::TwoShapes, "two shapes on one action; keep one".to_string()),
+                    ParamName::Shape(_) => (
+                        Code::TwoShapes,
+                        "two shapes on one action; keep one".to_string(),
+                    ),
                     ParamName::Blend(_) => (
                         Code::TwoBlendModes,
                         "two blending modes on one action; keep one".to_string(),
@@ -339,7 +378,9 @@ impl ParamChecker<'_> {
                         format!("`{word}` is given twice; keep one"),
                     ),
                 };
-                self.report(Diagnostic::error(code, range, message).with_related(first, "first given here"));
+                self.report(
+                    Diagnostic::error(code, range, message).with_related(first, "first given here"),
+                );
                 params.invalid = true;
                 continue;
             }
@@ -382,7 +423,14 @@ impl ParamChecker<'_> {
     }
 
     /// Reads the value of one parameter into `params`; false on a problem.
-    fn apply(&mut self, param: &Param, name: ParamName, word: &str, range: (u32, u32), params: &mut Params) -> bool {
+    fn apply(
+        &mut self,
+        param: &Param,
+        name: ParamName,
+        word: &str,
+        range: (u32, u32),
+        params: &mut Params,
+    ) -> bool {
         let value = param.value();
         match (name.value_rule(), &value, param.eq_token()) {
             (ValueRule::Required, None, None) => {
@@ -394,8 +442,12 @@ impl ParamChecker<'_> {
             }
             (ValueRule::None, _, Some(_)) => {
                 self.report(
-                    Diagnostic::error(Code::TakesNoValue, range, format!("`{word}` takes no value"))
-                        .with_help(format!("write just `{word}`")),
+                    Diagnostic::error(
+                        Code::TakesNoValue,
+                        range,
+                        format!("`{word}` takes no value"),
+                    )
+                    .with_help(format!("write just `{word}`")),
                 );
                 return false;
             }
@@ -415,7 +467,11 @@ impl ParamChecker<'_> {
                     },
                     None => Time::ZERO,
                 };
-                params.align = if name == ParamName::Left { Align::Left(d) } else { Align::Right(d) };
+                params.align = if name == ParamName::Left {
+                    Align::Left(d)
+                } else {
+                    Align::Right(d)
+                };
             }
             ParamName::In | ParamName::Hold | ParamName::Out | ParamName::Duration => {
                 let Some(n) = value.as_ref().and_then(|v| self.number(v)) else {
@@ -457,7 +513,11 @@ impl ParamChecker<'_> {
                     None => None,
                 }
                 .unwrap_or(Ratio::Approx(n.decimal.to_f64()));
-                let ratio = if name == ParamName::Period { ratio.recip() } else { ratio };
+                let ratio = if name == ParamName::Period {
+                    ratio.recip()
+                } else {
+                    ratio
+                };
                 if !ratio.to_f64().is_finite() || ratio.to_f64() <= 0.0 {
                     self.report(Diagnostic::error(
                         Code::NonPositiveFrequency,
@@ -552,7 +612,9 @@ impl ParamChecker<'_> {
 /// Whether two names fill the same slot (a repetition).
 fn same_slot(a: ParamName, b: ParamName) -> bool {
     match (a, b) {
-        (ParamName::Shape(_), ParamName::Shape(_)) | (ParamName::Blend(_), ParamName::Blend(_)) => true,
+        (ParamName::Shape(_), ParamName::Shape(_)) | (ParamName::Blend(_), ParamName::Blend(_)) => {
+            true
+        }
         _ => a == b,
     }
 }

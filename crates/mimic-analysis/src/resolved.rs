@@ -239,9 +239,9 @@ impl AtomicAction {
     /// The activation: `a + t_1` for keyframes, `a` otherwise.
     pub fn activation(&self) -> Time {
         match &self.curve {
-            Curve::Keyframes { times, .. } => {
-                self.start.saturating_add(times.first().copied().unwrap_or(Time::ZERO))
-            }
+            Curve::Keyframes { times, .. } => self
+                .start
+                .saturating_add(times.first().copied().unwrap_or(Time::ZERO)),
             _ => self.start,
         }
     }

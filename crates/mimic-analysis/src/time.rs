@@ -64,6 +64,18 @@ impl Time {
     }
 }
 
+impl Time {
+    /// Seconds for people: like [`Display`](fmt::Display) but without a
+    /// trailing `.0` (`132`, `2.5`, `-0.25`).
+    pub fn short(self) -> String {
+        let text = self.to_string();
+        match text.strip_suffix(".0") {
+            Some(whole) => whole.to_string(),
+            None => text,
+        }
+    }
+}
+
 impl fmt::Debug for Time {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{self}s")
@@ -110,6 +122,13 @@ mod tests {
         assert_eq!(Time::from_nanos(1).to_string(), "0.000000001");
         assert_eq!(Time::from_nanos(-1_500_000_000).to_string(), "-1.5");
         assert_eq!(Time::MIN.to_string(), "-9223372036.854775808");
+    }
+
+    #[test]
+    fn short_form_drops_the_zero_fraction() {
+        assert_eq!(Time::from_secs(132).short(), "132");
+        assert_eq!(Time::from_nanos(2_500_000_000).short(), "2.5");
+        assert_eq!(Time::ZERO.short(), "0");
     }
 
     #[test]

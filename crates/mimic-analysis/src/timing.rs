@@ -110,7 +110,10 @@ impl<'a> Resolver<'a> {
     /// Lays out every macro body (so that errors in unused definitions are
     /// reported too) and resolves `main`. `None` when there is no `main`
     /// group or it cannot be timed.
-    pub fn resolve(mut self, levels_of: &dyn Fn(usize) -> Vec<(Name, f64)>) -> Option<ResolvedProgram> {
+    pub fn resolve(
+        mut self,
+        levels_of: &dyn Fn(usize) -> Vec<(Name, f64)>,
+    ) -> Option<ResolvedProgram> {
         for group in self.lowered.macro_groups.iter().flatten() {
             self.extent(*group, 0);
         }
@@ -224,11 +227,15 @@ impl<'a> Resolver<'a> {
                     }
                 }
                 NodeKind::Oscillation(_) => params.duration.map_or(Extent::Elastic, Extent::Fixed),
-                NodeKind::Keyframes { times, .. } => Extent::Fixed(times.last().copied().unwrap_or_default()),
-                NodeKind::Macro(def) => match (self.on_cycle[*def], self.lowered.macro_groups[*def]) {
-                    (false, Some(group)) => self.extent(group, depth + 1),
-                    _ => Extent::Invalid,
-                },
+                NodeKind::Keyframes { times, .. } => {
+                    Extent::Fixed(times.last().copied().unwrap_or_default())
+                }
+                NodeKind::Macro(def) => {
+                    match (self.on_cycle[*def], self.lowered.macro_groups[*def]) {
+                        (false, Some(group)) => self.extent(group, depth + 1),
+                        _ => Extent::Invalid,
+                    }
+                }
                 NodeKind::Group { .. } => match self.layout(id, depth) {
                     Some(layout) => Extent::Fixed(layout.duration),
                     None => Extent::Invalid,
@@ -274,15 +281,25 @@ impl<'a> Resolver<'a> {
                 self.diagnostics.push(overflow(range));
                 return None;
             };
-            places.push(Place { child, start, end: child_end });
+            places.push(Place {
+                child,
+                start,
+                end: child_end,
+            });
             cursor = child_end;
             end = end.max(child_end);
         }
-        Some(Layout { places, duration: end })
+        Some(Layout {
+            places,
+            duration: end,
+        })
     }
 
     fn layout_parallel(&mut self, id: NodeId, children: &[NodeId], depth: u32) -> Option<Layout> {
-        let extents: Vec<Extent> = children.iter().map(|&c| self.extent(c, depth + 1)).collect();
+        let extents: Vec<Extent> = children
+            .iter()
+            .map(|&c| self.extent(c, depth + 1))
+            .collect();
         let align = |c: NodeId| self.lowered.nodes[c].params.align;
         let range = |c: NodeId| self.lowered.nodes[c].range;
         let mut places: Vec<Option<Place>> = vec![None; children.len()];
@@ -382,7 +399,15 @@ impl<'a> Resolver<'a> {
         })
     }
 
-    fn push_entry(&mut self, kind: EntryKind, parameter: Option<Name>, range: (u32, u32), start: Time, end: Time, depth: u32) -> usize {
+    fn push_entry(
+        &mut self,
+        kind: EntryKind,
+        parameter: Option<Name>,
+        range: (u32, u32),
+        start: Time,
+        end: Time,
+        depth: u32,
+    ) -> usize {
         self.program.timeline.push(TimelineEntry {
             kind,
             parameter,
@@ -397,7 +422,15 @@ impl<'a> Resolver<'a> {
         self.program.timeline.len() - 1
     }
 
-    fn push_atomic(&mut self, entry: usize, parameter: Name, start: Time, end: Time, context: Context, curve: Curve) {
+    fn push_atomic(
+        &mut self,
+        entry: usize,
+        parameter: Name,
+        start: Time,
+        end: Time,
+        context: Context,
+        curve: Curve,
+    ) {
         let default_shape = match curve {
             Curve::Oscillation { .. } => Shape::Sin,
             _ => Shape::Linear,
@@ -416,7 +449,13 @@ impl<'a> Resolver<'a> {
     }
 
     /// Emits node `id` starting at `start`, and everything inside it.
-    fn emit(&mut self, id: NodeId, start: Time, outer: Context, levels_of: &dyn Fn(usize) -> Vec<(Name, f64)>) {
+    fn emit(
+        &mut self,
+        id: NodeId,
+        start: Time,
+        outer: Context,
+        levels_of: &dyn Fn(usize) -> Vec<(Name, f64)>,
+    ) {
         let lowered = self.lowered;
         let node = &lowered.nodes[id];
         let extent = self.extent(id, outer.depth);
@@ -448,8 +487,10 @@ impl<'a> Resolver<'a> {
                     Diagnostic::new(
                         Code::StartsBeforeZero,
                         at,
-                        format!("this action starts at {start} s, before the program's start; \
-                                 its output before 0 s is dropped"),
+                        format!(
+                            "this action starts at {start} s, before the program's start; \
+                                 its output before 0 s is dropped"
+                        ),
                     )
                     .with_help("shift it later with a smaller negative `left`"),
                 );
@@ -457,21 +498,33 @@ impl<'a> Resolver<'a> {
         }
     }
 
-    fn emit_with_end(&mut self, id: NodeId, start: Time, end: Time, context: Context, levels_of: &dyn Fn(usize) -> Vec<(Name, f64)>) {
+    fn emit_with_end(
+        &mut self,
+        id: NodeId,
+        start: Time,
+        end: Time,
+        context: Context,
+        levels_of: &dyn Fn(usize) -> Vec<(Name, f64)>,
+    ) {
         let lowered = self.lowered;
         let node = &lowered.nodes[id];
         let depth = context.depth - 1;
         let params = &node.params;
         match &node.kind {
             NodeKind::Group { sequence, .. } => {
-                let kind = if *sequence { EntryKind::Sequence } else { EntryKind::Parallel };
+                let kind = if *sequence {
+                    EntryKind::Sequence
+                } else {
+                    EntryKind::Parallel
+                };
                 self.push_entry(kind, None, node.range, start, end, depth);
                 let Some(layout) = self.layout(id, depth) else {
                     return;
                 };
                 for place in layout.places {
                     let Some(child_start) = start.checked_add(place.start) else {
-                        self.diagnostics.push(overflow(lowered.nodes[place.child].range));
+                        self.diagnostics
+                            .push(overflow(lowered.nodes[place.child].range));
                         continue;
                     };
                     if lowered.is_elastic(place.child) {
@@ -490,12 +543,26 @@ impl<'a> Resolver<'a> {
                 }
             }
             NodeKind::Fade(parameter) => {
-                let entry = self.push_entry(EntryKind::Fade, Some(parameter.clone()), node.range, start, end, depth);
+                let entry = self.push_entry(
+                    EntryKind::Fade,
+                    Some(parameter.clone()),
+                    node.range,
+                    start,
+                    end,
+                    depth,
+                );
                 let curve = fade_curve(params.value.unwrap_or(0.0), params);
                 self.push_atomic(entry, parameter.clone(), start, end, context, curve);
             }
             NodeKind::Oscillation(parameter) => {
-                let entry = self.push_entry(EntryKind::Oscillation, Some(parameter.clone()), node.range, start, end, depth);
+                let entry = self.push_entry(
+                    EntryKind::Oscillation,
+                    Some(parameter.clone()),
+                    node.range,
+                    start,
+                    end,
+                    depth,
+                );
                 let curve = Curve::Oscillation {
                     min: params.min.unwrap_or(0.0),
                     max: params.max.unwrap_or(0.0),
@@ -503,9 +570,23 @@ impl<'a> Resolver<'a> {
                 };
                 self.push_atomic(entry, parameter.clone(), start, end, context, curve);
             }
-            NodeKind::Keyframes { parameter, times, values } => {
-                let entry = self.push_entry(EntryKind::Keyframes, Some(parameter.clone()), node.range, start, end, depth);
-                let curve = Curve::Keyframes { times: times.clone(), values: values.clone() };
+            NodeKind::Keyframes {
+                parameter,
+                times,
+                values,
+            } => {
+                let entry = self.push_entry(
+                    EntryKind::Keyframes,
+                    Some(parameter.clone()),
+                    node.range,
+                    start,
+                    end,
+                    depth,
+                );
+                let curve = Curve::Keyframes {
+                    times: times.clone(),
+                    values: values.clone(),
+                };
                 self.push_atomic(entry, parameter.clone(), start, end, context, curve);
             }
             NodeKind::Macro(def) => {
@@ -522,7 +603,14 @@ impl<'a> Resolver<'a> {
                 self.push_entry(EntryKind::Expression, None, node.range, start, end, depth);
                 let scale = params.value.unwrap_or(1.0);
                 for (parameter, level) in levels_of(*def) {
-                    let entry = self.push_entry(EntryKind::Fade, Some(parameter.clone()), node.range, start, end, depth + 1);
+                    let entry = self.push_entry(
+                        EntryKind::Fade,
+                        Some(parameter.clone()),
+                        node.range,
+                        start,
+                        end,
+                        depth + 1,
+                    );
                     let curve = fade_curve(scale * level, params);
                     self.push_atomic(entry, parameter, start, end, context, curve);
                 }

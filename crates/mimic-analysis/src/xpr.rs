@@ -67,12 +67,11 @@ pub fn parse_expression_file(text: &str, is_parameter: &dyn Fn(&str) -> bool) ->
         };
         let value = words.next();
         let extra = words.next();
-        let line_range = (
-            name_range.0,
-            (line_start + content.trim_end().len()) as u32,
-        );
+        let line_range = (name_range.0, (line_start + content.trim_end().len()) as u32);
         let problem = if !is_ident(name) {
-            Some(format!("`{name}` is not a parameter name; each line is `NAME NUMBER`"))
+            Some(format!(
+                "`{name}` is not a parameter name; each line is `NAME NUMBER`"
+            ))
         } else if value.is_none() {
             Some(format!("`{name}` has no level; write `{name} NUMBER`"))
         } else if extra.is_some() {
@@ -133,9 +132,16 @@ mod tests {
         let text = "\u{feff}# a smile\nzyg_l 0.8 // left\n\n  zyg_r\t-0.8e0\r\n";
         let file = parse_expression_file(text, &|_| true);
         assert!(file.diagnostics.is_empty(), "{:?}", file.diagnostics);
-        let levels: Vec<_> = file.levels.iter().map(|l| (l.parameter.as_str(), l.level)).collect();
+        let levels: Vec<_> = file
+            .levels
+            .iter()
+            .map(|l| (l.parameter.as_str(), l.level))
+            .collect();
         assert_eq!(levels, vec![("zyg_l", 0.8), ("zyg_r", -0.8)]);
-        assert_eq!(&text[file.levels[1].name_range.0 as usize..file.levels[1].name_range.1 as usize], "zyg_r");
+        assert_eq!(
+            &text[file.levels[1].name_range.0 as usize..file.levels[1].name_range.1 as usize],
+            "zyg_r"
+        );
     }
 
     #[test]
@@ -148,7 +154,10 @@ mod tests {
     fn reports_bad_lines() {
         let file = parse_expression_file("a 1\na 2\nb\n3 4\nc x\nd 1 2\ne 1\n", &|n| n != "e");
         let codes: Vec<_> = file.diagnostics.iter().map(|d| d.code).collect();
-        assert_eq!(codes, vec!["E0402", "E0401", "E0401", "E0401", "E0401", "E0403"]);
+        assert_eq!(
+            codes,
+            vec!["E0402", "E0401", "E0401", "E0401", "E0401", "E0403"]
+        );
         assert_eq!(file.levels.len(), 1);
     }
 }

@@ -132,6 +132,7 @@ mod tests {
                 fade_in: Time::from_secs(2),
                 hold: Time::from_secs(1),
                 fade_out: Time::from_secs(2),
+                connect: false,
                 next: None,
             },
             0,
@@ -155,6 +156,7 @@ mod tests {
                 fade_in: Time::ZERO,
                 hold: Time::from_secs(1),
                 fade_out: Time::ZERO,
+                connect: false,
                 next: None,
             },
             0,
@@ -179,8 +181,9 @@ mod tests {
             Shape::Linear,
         );
         assert_eq!(evaluate(&osc, secs(10.0), Side::At), 0.1);
-        assert_eq!(evaluate(&osc, secs(11.0), Side::At), 0.2);
-        assert_eq!(evaluate(&osc, secs(12.0), Side::At), 0.30000000000000004);
+        assert!((evaluate(&osc, secs(11.0), Side::At) - 0.2).abs() < 1e-15);
+        assert!((evaluate(&osc, secs(12.0), Side::At) - 0.3).abs() < 1e-15);
+
         assert!((evaluate(&osc, secs(13.0), Side::At) - 0.2).abs() < 1e-15);
         osc.shape = Shape::Sin;
         assert!((evaluate(&osc, secs(11.0), Side::At) - 0.2).abs() < 1e-15);

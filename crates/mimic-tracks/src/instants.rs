@@ -226,9 +226,10 @@ mod tests {
     fn merges_frames_breakpoints_and_half_periods() {
         // Rate 1 Hz over 3 s; an oscillation of period 1.5 s from -1 s to 2 s.
         let osc = oscillation(-1, 2, Ratio::new(2, 3).unwrap());
-        let instants: Vec<i64> = Instants::new([&osc], Time::from_secs(3), Ratio::new(1, 1).unwrap())
-            .map(|t| t.nanos() / 250_000_000)
-            .collect();
+        let instants: Vec<i64> =
+            Instants::new([&osc], Time::from_secs(3), Ratio::new(1, 1).unwrap())
+                .map(|t| t.nanos() / 250_000_000)
+                .collect();
         // Half periods at -1, -0.25, 0.5, 1.25, 2.0 s.
         assert_eq!(instants, vec![0, 2, 4, 5, 8, 12]);
     }

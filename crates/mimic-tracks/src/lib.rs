@@ -9,6 +9,8 @@
 pub mod curve;
 pub mod instants;
 pub mod output;
+pub mod plot;
+pub mod report;
 pub mod thin;
 
 mod blend;
@@ -140,7 +142,13 @@ pub fn compile(program: &ResolvedProgram, options: &Options) -> Result<Tracks, T
     }
     let instants: Vec<Instants> = members
         .values()
-        .map(|ids| Instants::new(ids.iter().map(|&i| &program.actions[i]), duration, options.rate))
+        .map(|ids| {
+            Instants::new(
+                ids.iter().map(|&i| &program.actions[i]),
+                duration,
+                options.rate,
+            )
+        })
         .collect();
     check_sample_count(&instants, options.max_samples)?;
 

@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
-use mimic_analysis::{ResolvedProgram, Time};
+use mimic_analysis::ResolvedProgram;
 
 use crate::Tracks;
 
@@ -121,7 +121,7 @@ pub fn write_timeline_json(program: &ResolvedProgram, out: &mut dyn Write) -> io
 /// kind, parameter, lines and times.
 pub fn write_timeline_text(program: &ResolvedProgram, out: &mut dyn Write) -> io::Result<()> {
     let mut out = io::BufWriter::new(out);
-    writeln!(out, "program: 0 s → {} s", program.duration)?;
+    writeln!(out, "program: 0 s → {} s", program.duration.short())?;
     for entry in &program.timeline {
         let indent = "  ".repeat(entry.depth as usize + 1);
         let lines = if entry.line_start == entry.line_end {
@@ -136,15 +136,10 @@ pub fn write_timeline_text(program: &ResolvedProgram, out: &mut dyn Write) -> io
         writeln!(
             out,
             "{indent}{what} ({lines}): {} s → {} s ({} s)",
-            entry.start,
-            entry.end,
-            duration_text(entry.start, entry.end)
+            entry.start.short(),
+            entry.end.short(),
+            entry.end.saturating_sub(entry.start).short()
         )?;
     }
     out.flush()
-}
-
-/// `end − start` in seconds, exactly.
-pub fn duration_text(start: Time, end: Time) -> String {
-    end.saturating_sub(start).to_string()
 }

@@ -95,12 +95,21 @@ mod tests {
         let pts: Vec<(i64, f64)> = (0..=30)
             .map(|k| {
                 let t = k as f64 / 10.0;
-                let v = if t <= 1.0 { t } else if t <= 2.0 { 1.0 } else { 3.0 - t };
+                let v = if t <= 1.0 {
+                    t
+                } else if t <= 2.0 {
+                    1.0
+                } else {
+                    3.0 - t
+                };
                 (k * 100_000_000, v)
             })
             .collect();
         let thinned = thin(&samples(&pts), 1e-6);
-        let times: Vec<i64> = thinned.iter().map(|(t, _)| t.nanos() / 100_000_000).collect();
+        let times: Vec<i64> = thinned
+            .iter()
+            .map(|(t, _)| t.nanos() / 100_000_000)
+            .collect();
         assert_eq!(times, vec![0, 10, 20, 30]);
     }
 

@@ -31,7 +31,11 @@ impl Curve {
         let interp = |i: usize| {
             let (t0, v0) = pts[i];
             let (t1, v1) = pts[i + 1];
-            if (t0 - t1).abs() < 0.5e-9 { v1 } else { v0 + (v1 - v0) * (t - t0) / (t1 - t0) }
+            if (t0 - t1).abs() < 0.5e-9 {
+                v1
+            } else {
+                v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+            }
         };
         // The pairs at t (stamps within half a nanosecond are one instant).
         let lo = pts.partition_point(|p| p.0 < t - 0.5e-9);
@@ -72,7 +76,9 @@ fn compare_tracks(name: &str, expected: &Value, actual: &Value) -> Vec<String> {
     for key in ke {
         let e = Curve::from_json(&expected["tracks"][key]);
         let a = Curve::from_json(&actual["tracks"][key]);
-        let frames = (0..).map(|k| (k as f64 * 1e9 / 60.0).round() / 1e9).take_while(|&t| t <= te + 1e-12);
+        let frames = (0..)
+            .map(|k| (k as f64 * 1e9 / 60.0).round() / 1e9)
+            .take_while(|&t| t <= te + 1e-12);
         let mut times: Vec<f64> = frames.chain(e.stamps()).chain(a.stamps()).collect();
         times.sort_by(f64::total_cmp);
         let mut reported = 0;
@@ -95,10 +101,16 @@ fn compare_timeline(name: &str, expected: &Value, actual: &Value) -> Vec<String>
     let a = actual.as_array().unwrap();
     let mut problems = Vec::new();
     if e.len() != a.len() {
-        problems.push(format!("{name}: timeline has {} entries, expected {}", a.len(), e.len()));
+        problems.push(format!(
+            "{name}: timeline has {} entries, expected {}",
+            a.len(),
+            e.len()
+        ));
     }
     for (i, (x, y)) in e.iter().zip(a).enumerate() {
-        let same_keys = ["kind", "parameter", "line_start", "line_end"].iter().all(|k| x[k] == y[k]);
+        let same_keys = ["kind", "parameter", "line_start", "line_end"]
+            .iter()
+            .all(|k| x[k] == y[k]);
         let close = ["start", "end"]
             .iter()
             .all(|k| (x[k].as_f64().unwrap() - y[k].as_f64().unwrap()).abs() <= 1e-9);
@@ -119,14 +131,27 @@ fn conformance_suite() {
         .filter(|p| p.extension().is_some_and(|e| e == "mimic"))
         .collect();
     names.sort();
-    assert!(names.len() >= 40, "conformance cases missing in {}", dir.display());
+    assert!(
+        names.len() >= 40,
+        "conformance cases missing in {}",
+        dir.display()
+    );
     let mut problems = Vec::new();
     for path in &names {
         let name = path.file_stem().unwrap().to_string_lossy().to_string();
         let text = std::fs::read_to_string(path).unwrap();
         let parse = mimic_syntax::parse(&text);
-        let analysis = analyze(&text, &parse, &Config::default(), &FsLoader { dir: dir.clone() });
-        let errors: Vec<_> = analysis.diagnostics.iter().filter(|d| d.is_error()).collect();
+        let analysis = analyze(
+            &text,
+            &parse,
+            &Config::default(),
+            &FsLoader { dir: dir.clone() },
+        );
+        let errors: Vec<_> = analysis
+            .diagnostics
+            .iter()
+            .filter(|d| d.is_error())
+            .collect();
         if !errors.is_empty() {
             problems.push(format!("{name}: unexpected errors {errors:?}"));
             continue;
@@ -134,15 +159,32 @@ fn conformance_suite() {
         let program = analysis.program.unwrap();
         let mut timeline = Vec::new();
         output::write_timeline_json(&program, &mut timeline).unwrap();
-        let expected: Value =
-            serde_json::from_str(&std::fs::read_to_string(dir.join(format!("{name}.timeline.json"))).unwrap()).unwrap();
-        problems.extend(compare_timeline(&name, &expected, &serde_json::from_slice(&timeline).unwrap()));
+        let expected: Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join(format!("{name}.timeline.json"))).unwrap(),
+        )
+        .unwrap();
+        problems.extend(compare_timeline(
+            &name,
+            &expected,
+            &serde_json::from_slice(&timeline).unwrap(),
+        ));
         let tracks = compile(&program, &Options::default()).unwrap();
         let mut json = Vec::new();
         output::write_tracks(&tracks, output::Format::Json, &mut json).unwrap();
-        let expected: Value =
-            serde_json::from_str(&std::fs::read_to_string(dir.join(format!("{name}.tracks.json"))).unwrap()).unwrap();
-        problems.extend(compare_tracks(&name, &expected, &serde_json::from_slice(&json).unwrap()));
+        let expected: Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join(format!("{name}.tracks.json"))).unwrap(),
+        )
+        .unwrap();
+        problems.extend(compare_tracks(
+            &name,
+            &expected,
+            &serde_json::from_slice(&json).unwrap(),
+        ));
     }
-    assert!(problems.is_empty(), "{} problems:\n{}", problems.len(), problems.join("\n"));
+    assert!(
+        problems.is_empty(),
+        "{} problems:\n{}",
+        problems.len(),
+        problems.join("\n")
+    );
 }
