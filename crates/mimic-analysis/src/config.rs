@@ -107,6 +107,19 @@ pub struct ConfigError {
     pub message: String,
 }
 
+impl ConfigError {
+    /// The error as a diagnostic (code `E0701`) at its range in the project
+    /// file, or at the start of the program when it has none.
+    pub fn to_diagnostic(&self) -> crate::diagnostic::Diagnostic {
+        let range = self.range.map_or((0, 0), |(a, b)| (a as u32, b as u32));
+        let message = match &self.path {
+            Some(path) => format!("{}: {}", path.display(), self.message),
+            None => self.message.clone(),
+        };
+        crate::diagnostic::Diagnostic::error(crate::diagnostic::Code::ConfigError, range, message)
+    }
+}
+
 impl std::fmt::Display for ConfigError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match &self.path {

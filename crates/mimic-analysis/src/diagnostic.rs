@@ -63,7 +63,6 @@ codes! {
     MinAboveMax = "E0215", Error, "`min` greater than `max`";
     NegativeDuration = "E0216", Error, "negative duration";
     NonPositiveFrequency = "E0217", Error, "`freq` or `period` not positive";
-    NumberExpected = "E0218", Error, "a number or constant expected";
     KeyCountMismatch = "E0301", Error, "keyframe times and values differ in number";
     TooFewKeys = "E0302", Error, "fewer than two keyframes";
     NegativeKeyTime = "E0303", Error, "negative keyframe time";

@@ -191,7 +191,7 @@ impl ExpressionLoader for FsLoader {
     fn load(&self, path: &str) -> Result<Arc<str>, String> {
         let full = self.dir.join(path);
         let bytes = std::fs::read(&full).map_err(|e| match e.kind() {
-            std::io::ErrorKind::NotFound => format!("no such file `{}`", full.display()),
+            std::io::ErrorKind::NotFound => "no such file".to_string(),
             _ => e.to_string(),
         })?;
         String::from_utf8(bytes)

@@ -557,17 +557,10 @@ impl ParamChecker<'_> {
         let token = value.token();
         let range = token_range(token);
         match value {
-            ParamValue::Number(t) => match Decimal::parse(t.text()) {
-                Some(decimal) => Some(Number { decimal, range }),
-                None => {
-                    self.report(Diagnostic::error(
-                        Code::NumberExpected,
-                        range,
-                        format!("`{}` is not a number", t.text()),
-                    ));
-                    None
-                }
-            },
+            // The lexer only makes NUMBER tokens of the spec's form.
+            ParamValue::Number(t) => {
+                Decimal::parse(t.text()).map(|decimal| Number { decimal, range })
+            }
             ParamValue::Name(t) => match self.config.constants.get(t.text()) {
                 Some(decimal) => Some(Number {
                     decimal: decimal.clone(),

@@ -20,8 +20,8 @@ use crate::time::Time;
 
 /// The most timeline entries the expanded program may have.
 pub const MAX_ENTRIES: u64 = 2_000_000;
-/// The deepest nesting of groups and macro uses, counted together.
-pub const MAX_DEPTH: u32 = 1000;
+/// The deepest nesting of groups and macro uses once expanded.
+pub const MAX_DEPTH: u32 = 512;
 
 /// The extent of a node relative to its start.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -58,7 +58,7 @@ pub struct Resolver<'a> {
     diagnostics: &'a mut Vec<Diagnostic>,
     extents: Vec<Option<Extent>>,
     layouts: Vec<Option<Layout>>,
-    sizes: Vec<Option<u64>>,
+    sizes: Vec<Option<(u64, u32)>>,
     program: ResolvedProgram,
     before_zero_reported: std::collections::HashSet<(u32, u32)>,
 }
@@ -114,12 +114,29 @@ impl<'a> Resolver<'a> {
         mut self,
         levels_of: &dyn Fn(usize) -> Vec<(Name, f64)>,
     ) -> Option<ResolvedProgram> {
-        for group in self.lowered.macro_groups.iter().flatten() {
-            self.extent(*group, 0);
+        for def in self.dependency_order() {
+            if let Some(group) = self.lowered.macro_groups[def] {
+                self.size(group);
+                self.extent(group, 0);
+            }
         }
         let main = self.lowered.main?;
         let node = &self.lowered.nodes[main];
-        let size = self.size(main, 0);
+        let (size, depth) = self.size(main);
+        if depth > MAX_DEPTH {
+            self.diagnostics.push(
+                Diagnostic::error(
+                    Code::NestingLimit,
+                    node.range,
+                    format!(
+                        "groups and macro uses are nested {depth} levels deep once expanded, \
+                         more than the limit of {MAX_DEPTH}"
+                    ),
+                )
+                .with_help("flatten the chain of macros that use each other"),
+            );
+            return None;
+        }
         if size > MAX_ENTRIES {
             self.diagnostics.push(
                 Diagnostic::error(
@@ -142,11 +159,14 @@ impl<'a> Resolver<'a> {
             self.diagnostics.push(overflow(node.range));
             return None;
         };
-        if end <= Time::ZERO {
+        if end <= Time::ZERO && !self.diagnostics.iter().any(Diagnostic::is_error) {
             self.diagnostics.push(Diagnostic::error(
                 Code::EmptyProgram,
                 node.range,
-                format!("the program ends at {end} s; it must last longer than 0 s"),
+                format!(
+                    "the program ends at {} s; it must last longer than 0 s",
+                    end.short()
+                ),
             ));
         }
         let context = Context {
@@ -169,30 +189,73 @@ impl<'a> Resolver<'a> {
         ));
     }
 
-    /// The number of timeline entries node `id` expands to (saturating).
-    fn size(&mut self, id: NodeId, depth: u32) -> u64 {
+    /// The number of timeline entries node `id` expands to (saturating) and
+    /// the depth of its expansion.
+    fn size(&mut self, id: NodeId) -> (u64, u32) {
         if let Some(size) = self.sizes[id] {
             return size;
         }
-        if depth > MAX_DEPTH {
-            return 1;
-        }
-        let size = match &self.lowered.nodes[id].kind {
-            NodeKind::Group { children, .. } => children
-                .iter()
-                .fold(1u64, |acc, &c| acc.saturating_add(self.size(c, depth + 1))),
-            NodeKind::Macro(def) if !self.on_cycle[*def] => match self.lowered.macro_groups[*def] {
-                Some(group) => 1u64.saturating_add(self.size(group, depth + 1)),
-                None => 1,
-            },
-            NodeKind::Expression(def) => match &self.defs.list[*def].kind {
-                DefKind::Expression { levels, .. } => 1 + levels.len() as u64,
-                DefKind::Macro { .. } => 1,
-            },
-            _ => 1,
+        let mut size = (1u64, 1u32);
+        let mut add = |(n, d): (u64, u32)| {
+            size.0 = size.0.saturating_add(n);
+            size.1 = size.1.max(d.saturating_add(1));
         };
+        match &self.lowered.nodes[id].kind {
+            NodeKind::Group { children, .. } => {
+                for &c in children {
+                    add(self.size(c));
+                }
+            }
+            NodeKind::Macro(def) if !self.on_cycle[*def] => {
+                if let Some(group) = self.lowered.macro_groups[*def] {
+                    add(self.size(group));
+                }
+            }
+            NodeKind::Expression(def) => {
+                if let DefKind::Expression { levels, .. } = &self.defs.list[*def].kind {
+                    add((levels.len() as u64, 1));
+                }
+            }
+            _ => {}
+        }
         self.sizes[id] = Some(size);
         size
+    }
+
+    /// The definitions in an order where every macro comes after the
+    /// macros it uses, so that memoised passes never recurse from one macro
+    /// body into another more than one level deep.
+    fn dependency_order(&self) -> Vec<usize> {
+        let n = self.defs.list.len();
+        let mut edges: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for u in &self.lowered.uses {
+            if let Some(from) = u.inside {
+                edges[from].push(u.def);
+            }
+        }
+        let mut order = Vec::with_capacity(n);
+        let mut seen = vec![false; n];
+        for root in 0..n {
+            if seen[root] {
+                continue;
+            }
+            seen[root] = true;
+            let mut stack = vec![(root, 0usize)];
+            while let Some((node, next)) = stack.last_mut() {
+                let node = *node;
+                if let Some(&to) = edges[node].get(*next) {
+                    *next += 1;
+                    if !seen[to] {
+                        seen[to] = true;
+                        stack.push((to, 0));
+                    }
+                } else {
+                    order.push(node);
+                    stack.pop();
+                }
+            }
+        }
+        order
     }
 
     /// The extent of node `id` relative to its start.
@@ -370,8 +433,10 @@ impl<'a> Resolver<'a> {
                                 Code::ElasticStartsAtEnd,
                                 range(child),
                                 format!(
-                                    "this oscillation starts at {start} s into the parallel, \
-                                     which already ends at {end} s; it would never run"
+                                    "this oscillation starts {} s into the parallel, \
+                                     which already ends at {} s; it would never run",
+                                    start.short(),
+                                    end.short()
                                 ),
                             )
                             .with_help("lower its `left`, or give it a `duration`"),
@@ -488,8 +553,9 @@ impl<'a> Resolver<'a> {
                         Code::StartsBeforeZero,
                         at,
                         format!(
-                            "this action starts at {start} s, before the program's start; \
-                                 its output before 0 s is dropped"
+                            "this action starts at {} s, before the program's start; \
+                             its output before 0 s is dropped",
+                            start.short()
                         ),
                     )
                     .with_help("shift it later with a smaller negative `left`"),

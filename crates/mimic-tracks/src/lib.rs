@@ -120,8 +120,9 @@ impl fmt::Display for TracksError {
             }
             TracksError::NotFinite { parameter, time } => write!(
                 f,
-                "the value of `{parameter}` at {time} s is not a finite number; \
-                 use smaller values"
+                "the value of `{parameter}` at {} s is not a finite number; \
+                 use smaller values",
+                time.short()
             ),
         }
     }
@@ -227,7 +228,7 @@ fn push_samples(
         samples.push(sample(value, true));
     } else if t == duration {
         samples.push(sample(left, true));
-    } else if (value - left).abs() > tolerance {
+    } else if (value - left).abs() > tolerance.max(0.0) {
         samples.push(sample(left, true));
         samples.push(sample(value, true));
     } else {

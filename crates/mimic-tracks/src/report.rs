@@ -25,9 +25,9 @@ pub fn clamped_diagnostic(program: &ResolvedProgram, run: &ClampedRun) -> Diagno
         "minimum"
     };
     let span = if run.from == run.to {
-        format!("at {} s", run.from)
+        format!("at {} s", run.from.short())
     } else {
-        format!("from {} s to {} s", run.from, run.to)
+        format!("from {} s to {} s", run.from.short(), run.to.short())
     };
     Diagnostic::new(
         Code::Clamped,
