@@ -1,0 +1,184 @@
+-- MIMIC support for Neovim 0.11+: registers the mimic-ls language server with
+-- the built-in client (vim.lsp.config / vim.lsp.enable) and adds commands.
+--
+--   require('mimic').setup({
+--     cmd = { 'mimic-ls', '--stdio' },  -- or { '/path/to/mimic-ls', '--stdio' }
+--     profile = '',                     -- mimic.profile
+--     rate = 60,                        -- mimic.rate
+--     inlay_hints = true,               -- mimic.inlayHints.enable (also turns them on in the buffer)
+--     codelens = true,                  -- refresh code lenses on attach, save and leaving insert mode
+--   })
+--
+-- Commands (in *.mimic buffers):
+--   :MimicCompile [json|csv] [output]  tracks in a new buffer, or written to `output`
+--   :MimicPlot                         curves as SVG, written to a temp file and opened
+local M = {}
+
+M.defaults = {
+  cmd = { 'mimic-ls', '--stdio' },
+  filetypes = { 'mimic' },
+  root_markers = { 'mimic.toml', '.git' },
+  profile = '',
+  rate = 60,
+  inlay_hints = true,
+  codelens = true,
+  on_attach = nil,
+}
+
+M.install_hint = 'cargo install --path crates/mimic-ls'
+
+--- The `mimic` settings section, as the server receives it.
+---@return table
+function M.settings(opts)
+  return {
+    mimic = {
+      profile = opts.profile,
+      rate = opts.rate,
+      inlayHints = { enable = opts.inlay_hints },
+    },
+  }
+end
+
+local function notify(msg, level)
+  vim.notify('mimic: ' .. msg, level or vim.log.levels.INFO)
+end
+
+--- The mimic-ls client attached to `bufnr`, if any.
+function M.client(bufnr)
+  return vim.lsp.get_clients({ bufnr = bufnr or 0, name = 'mimic_ls' })[1]
+end
+
+--- workspace/executeCommand on the buffer's client; `on_result(result)` on success.
+function M.execute(bufnr, command, args, on_result)
+  local client = M.client(bufnr)
+  if not client then
+    notify('mimic-ls is not running for this buffer (install it: ' .. M.install_hint .. ')', vim.log.levels.ERROR)
+    return
+  end
+  client:request('workspace/executeCommand', { command = command, arguments = { args } }, function(err, result)
+    if err then
+      notify(command .. ' failed: ' .. (err.message or vim.inspect(err)), vim.log.levels.ERROR)
+      return
+    end
+    on_result(result or {})
+  end, bufnr)
+end
+
+--- Runs mimic.compile; the tracks open in a new scratch buffer (or are written
+--- to `output`). `done(bufnr_or_path)` is called at the end (for tests).
+function M.compile(bufnr, format, output, done)
+  bufnr = (bufnr == nil or bufnr == 0) and vim.api.nvim_get_current_buf() or bufnr
+  format = format or 'json'
+  if format ~= 'json' and format ~= 'csv' then
+    notify('format must be json or csv, not ' .. format, vim.log.levels.ERROR)
+    return
+  end
+  local args = { uri = vim.uri_from_bufnr(bufnr), format = format }
+  if output and output ~= '' then
+    args.output = vim.fn.fnamemodify(output, ':p')
+  end
+  M.execute(bufnr, 'mimic.compile', args, function(result)
+    if result.written then
+      notify('tracks written to ' .. result.written)
+      if done then
+        done(result.written)
+      end
+    elseif type(result.text) == 'string' then
+      local name = vim.api.nvim_buf_get_name(bufnr)
+      local out = vim.api.nvim_create_buf(true, true)
+      vim.api.nvim_buf_set_lines(out, 0, -1, false, vim.split(result.text, '\r?\n'))
+      pcall(vim.api.nvim_buf_set_name, out, vim.fn.fnamemodify(name, ':t:r') .. '.tracks.' .. format)
+      vim.bo[out].filetype = format
+      vim.bo[out].modified = false
+      vim.cmd('vsplit')
+      vim.api.nvim_win_set_buf(0, out)
+      if done then
+        done(out)
+      end
+    else
+      notify('unexpected mimic.compile result: ' .. vim.inspect(result), vim.log.levels.ERROR)
+    end
+  end)
+end
+
+--- Runs mimic.plot and opens the SVG (vim.ui.open), unless `done(path)` is given.
+function M.plot(bufnr, done)
+  bufnr = (bufnr == nil or bufnr == 0) and vim.api.nvim_get_current_buf() or bufnr
+  M.execute(bufnr, 'mimic.plot', { uri = vim.uri_from_bufnr(bufnr) }, function(result)
+    if type(result.svg) ~= 'string' then
+      notify('unexpected mimic.plot result: ' .. vim.inspect(result), vim.log.levels.ERROR)
+      return
+    end
+    local path = vim.fn.tempname() .. '.svg'
+    vim.fn.writefile(vim.split(result.svg, '\n'), path)
+    if done then
+      done(path)
+    else
+      notify('curves: ' .. path)
+      vim.ui.open(path)
+    end
+  end)
+end
+
+local function buffer_commands(bufnr)
+  vim.api.nvim_buf_create_user_command(bufnr, 'MimicCompile', function(c)
+    M.compile(bufnr, c.fargs[1], c.fargs[2])
+  end, {
+    nargs = '*',
+    complete = function(_, line)
+      if #vim.split(line, '%s+') <= 2 then
+        return { 'json', 'csv' }
+      end
+      return vim.fn.getcompletion('', 'file')
+    end,
+    desc = 'MIMIC: compile to JSON or CSV tracks',
+  })
+  vim.api.nvim_buf_create_user_command(bufnr, 'MimicPlot', function()
+    M.plot(bufnr)
+  end, { desc = 'MIMIC: show the curves (SVG)' })
+end
+
+function M.setup(opts)
+  opts = vim.tbl_deep_extend('force', M.defaults, opts or {})
+  M.options = opts
+
+  local exe = opts.cmd[1]
+  if vim.fn.executable(exe) ~= 1 then
+    notify(
+      ('language server %q not found: install it with `%s` or set cmd in setup()'):format(exe, M.install_hint),
+      vim.log.levels.WARN
+    )
+  end
+
+  local settings = M.settings(opts)
+  vim.lsp.config('mimic_ls', {
+    cmd = opts.cmd,
+    filetypes = opts.filetypes,
+    root_markers = opts.root_markers,
+    settings = settings,
+    -- Same shape as the VS Code extension sends: { mimic = { ... } }.
+    init_options = settings,
+    on_attach = function(client, bufnr)
+      buffer_commands(bufnr)
+      if opts.inlay_hints and client:supports_method('textDocument/inlayHint') then
+        vim.lsp.inlay_hint.enable(true, { bufnr = bufnr })
+      end
+      if opts.codelens and client:supports_method('textDocument/codeLens') then
+        vim.lsp.codelens.refresh({ bufnr = bufnr })
+        vim.api.nvim_create_autocmd({ 'BufWritePost', 'InsertLeave' }, {
+          buffer = bufnr,
+          group = vim.api.nvim_create_augroup('mimic_codelens_' .. bufnr, { clear = true }),
+          callback = function()
+            vim.lsp.codelens.refresh({ bufnr = bufnr })
+          end,
+        })
+      end
+      if opts.on_attach then
+        opts.on_attach(client, bufnr)
+      end
+    end,
+  })
+  vim.lsp.enable('mimic_ls')
+end
+
+return M

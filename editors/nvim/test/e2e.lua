@@ -1,0 +1,259 @@
+-- End-to-end test of the Neovim integration against a real language server:
+--   nvim --headless -u NONE -l editors/nvim/test/e2e.lua /path/to/mimic-ls
+--
+-- Opens a copy of examples/paper-table2.mimic with two definitions added
+-- (`blink`, used twice, and `broken`, which has an error) through
+-- require('mimic').setup() and checks, with plain LSP requests:
+--   diagnostics   an error on the `broken` line with a code like E0123
+--   hover         on the first `[`: "parallel" and "0 s → 132 s";
+--                 on main's `{`: "sequence" and "0 s → 262 s"
+--   code lens     at least one title containing "→"
+--   rename        `blink` -> `wink` changes the definition and both uses
+--   compile       :MimicCompile json (new buffer) and csv (written to a file)
+--   plot          mimic.plot returns an SVG
+-- Prints one line per check and exits non-zero if any fails.
+
+local server = arg[1]
+local function say(msg)
+  io.stdout:write(msg, '\n')
+end
+if not server or vim.fn.executable(server) ~= 1 then
+  say('usage: nvim --headless -u NONE -l editors/nvim/test/e2e.lua /path/to/mimic-ls')
+  say('not executable: ' .. tostring(server))
+  os.exit(2)
+end
+
+vim.notify = function(msg)
+  say('     (notify) ' .. msg)
+end
+
+local here = vim.fs.dirname(vim.fs.normalize(debug.getinfo(1, 'S').source:sub(2)))
+local plugin = vim.fs.dirname(here)
+local repo = vim.fs.dirname(vim.fs.dirname(plugin))
+vim.opt.runtimepath:prepend(plugin)
+vim.cmd('filetype plugin indent on')
+
+local TIMEOUT = tonumber(vim.env.MIMIC_E2E_TIMEOUT_MS or '') or 20000
+local passed, failed = 0, 0
+local function check(name, fn)
+  local ok, err = pcall(fn)
+  if ok then
+    passed = passed + 1
+    say('ok   ' .. name)
+  else
+    failed = failed + 1
+    say('FAIL ' .. name .. ': ' .. tostring(err))
+  end
+  return ok
+end
+
+local function finish()
+  say(('nvim e2e (%s): %d passed, %d failed'):format(server, passed, failed))
+  for _, c in ipairs(vim.lsp.get_clients()) do
+    c:stop(true)
+  end
+  os.exit(failed == 0 and 0 or 1)
+end
+
+-- The program: the paper's Table 2 with two definitions in front and two uses
+-- of `blink` inside parallels whose timing they do not change.
+local lines = vim.fn.readfile(repo .. '/examples/paper-table2.mimic')
+local program = {
+  'def blink { eyelid_left <in=0.1,out=0.1,value=1>; }',
+  'def broken { jaw <in=1,value=0.5,min=0>; }',
+}
+for _, l in ipairs(lines) do
+  table.insert(program, l)
+  if l:find('eyelid_right <min=0.325,max=0.375,period=5,sin>;', 1, true) then
+    table.insert(program, '    blink;')
+  elseif l:find('eyelid_right <min=0.345,max=0.365,freq=0.4,sin>;', 1, true) then
+    table.insert(program, '    blink <left=1>;')
+  end
+end
+
+local dir = vim.fn.tempname()
+vim.fn.mkdir(dir .. '/.git', 'p') -- a root marker, so the server gets a workspace folder
+local path = dir .. '/table2.mimic'
+vim.fn.writefile(program, path)
+
+--- 0-based (line, character) of the first `needle` at or after line `from`.
+local function find(needle, from)
+  local buf_lines = vim.api.nvim_buf_get_lines(0, 0, -1, false)
+  for i = (from or 0) + 1, #buf_lines do
+    local c = buf_lines[i]:find(needle, 1, true)
+    if c then
+      return i - 1, c - 1
+    end
+  end
+  error('not found in the buffer: ' .. needle)
+end
+
+local mimic = require('mimic')
+mimic.setup({ cmd = { server, '--stdio' }, codelens = false })
+vim.cmd.edit(vim.fn.fnameescape(path))
+local buf = vim.api.nvim_get_current_buf()
+local uri = vim.uri_from_bufnr(buf)
+local client
+
+local started = check('filetype and server start', function()
+  assert(vim.bo[buf].filetype == 'mimic', 'filetype is ' .. vim.bo[buf].filetype)
+  assert(vim.wait(TIMEOUT, function()
+    client = mimic.client(buf)
+    return client ~= nil and client.initialized
+  end, 50), 'mimic-ls did not attach within ' .. TIMEOUT .. ' ms')
+end)
+if not started then
+  finish()
+end
+
+local function request(method, params)
+  local resp, err = client:request_sync(method, params, TIMEOUT, buf)
+  assert(resp, method .. ': ' .. tostring(err))
+  assert(not resp.err, method .. ': ' .. vim.inspect(resp.err))
+  return resp.result
+end
+
+local function hover_text(line, character)
+  local result = request('textDocument/hover', {
+    textDocument = { uri = uri },
+    position = { line = line, character = character },
+  })
+  assert(result and result.contents, 'no hover at ' .. line .. ':' .. character)
+  local c = result.contents
+  local parts = {}
+  for _, item in ipairs(vim.islist(c) and c or { c }) do
+    table.insert(parts, type(item) == 'string' and item or item.value)
+  end
+  return table.concat(parts, '\n')
+end
+
+--- "A s → B s", allowing "0 s", "0.0 s", "0.000s".
+local function has_span(text, a, b)
+  local pat = '%f[%d.]' .. a .. '[%.0]*%s*s%s*→%s*' .. b .. '[%.0]*%s*s'
+  return text:find(pat) ~= nil
+end
+
+check('diagnostics: an error with a code on the broken definition', function()
+  local broken = find('def broken')
+  local diags
+  assert(vim.wait(TIMEOUT, function()
+    diags = vim.diagnostic.get(buf, { severity = vim.diagnostic.severity.ERROR })
+    return #diags > 0
+  end, 50), 'no error diagnostics within ' .. TIMEOUT .. ' ms')
+  local found = false
+  for _, d in ipairs(diags) do
+    say(('     %d:%d %s %s'):format(d.lnum + 1, d.col + 1, tostring(d.code), d.message))
+    if d.lnum == broken and type(d.code) == 'string' and d.code:match('^E%d%d%d%d$') then
+      found = true
+    end
+  end
+  assert(found, 'no error with a code like E0123 on line ' .. (broken + 1))
+end)
+
+check('hover: parallel 0 s → 132 s', function()
+  local main = find('main {')
+  local line, col = find('[', main)
+  local text = hover_text(line, col)
+  assert(text:lower():find('parallel'), 'no "parallel" in hover: ' .. text)
+  assert(has_span(text, '0', '132'), 'no "0 s → 132 s" in hover: ' .. text)
+end)
+
+check('hover: sequence 0 s → 262 s', function()
+  local line, col = find('main {')
+  local text = hover_text(line, col + 5)
+  assert(text:lower():find('sequence'), 'no "sequence" in hover: ' .. text)
+  assert(has_span(text, '0', '262'), 'no "0 s → 262 s" in hover: ' .. text)
+end)
+
+check('code lens titles with →', function()
+  local lenses = request('textDocument/codeLens', { textDocument = { uri = uri } }) or {}
+  assert(#lenses > 0, 'no code lenses')
+  local titles = {}
+  for _, lens in ipairs(lenses) do
+    if not lens.command then
+      lens = request('codeLens/resolve', lens)
+    end
+    if lens.command and lens.command.title:find('→') then
+      table.insert(titles, lens.command.title)
+    end
+  end
+  assert(#titles > 0, 'no code lens title contains →: ' .. vim.inspect(lenses))
+  say('     ' .. titles[1])
+end)
+
+local function count(word)
+  local n = 0
+  for _, l in ipairs(vim.api.nvim_buf_get_lines(buf, 0, -1, false)) do
+    for _ in l:gmatch('%f[%w_]' .. word .. '%f[^%w_]') do
+      n = n + 1
+    end
+  end
+  return n
+end
+
+check('rename a def macro updates every use', function()
+  assert(count('blink') == 3, 'expected blink 3 times before, found ' .. count('blink'))
+  local line, col = find('def blink')
+  local edit = request('textDocument/rename', {
+    textDocument = { uri = uri },
+    position = { line = line, character = col + 4 },
+    newName = 'wink',
+  })
+  assert(edit, 'rename returned no edit')
+  vim.lsp.util.apply_workspace_edit(edit, client.offset_encoding)
+  assert(count('blink') == 0, count('blink') .. ' blink left after rename')
+  assert(count('wink') == 3, 'expected wink 3 times, found ' .. count('wink'))
+end)
+
+-- Compile needs an error-free program: drop the broken definition.
+local clean = check('removing the error clears the error diagnostics', function()
+  local line = find('def broken')
+  vim.api.nvim_buf_set_lines(buf, line, line + 1, false, {})
+  assert(vim.wait(TIMEOUT, function()
+    return #vim.diagnostic.get(buf, { severity = vim.diagnostic.severity.ERROR }) == 0
+  end, 50), 'errors remain: ' .. vim.inspect(vim.diagnostic.get(buf)))
+end)
+
+local function wait_for(fn)
+  local value
+  fn(function(v)
+    value = v
+  end)
+  assert(vim.wait(TIMEOUT, function()
+    return value ~= nil
+  end, 50), 'no result within ' .. TIMEOUT .. ' ms')
+  return value
+end
+
+if clean then
+  check(':MimicCompile json opens the tracks in a new buffer', function()
+    local out = wait_for(function(done)
+      mimic.compile(buf, 'json', nil, done)
+    end)
+    local text = table.concat(vim.api.nvim_buf_get_lines(out, 0, -1, false), '\n')
+    assert(text:find('"jaw"') and text:find('"eyelid_right"'), 'tracks lack jaw/eyelid_right: ' .. text:sub(1, 200))
+    vim.cmd('only')
+    vim.api.nvim_set_current_buf(buf)
+  end)
+
+  check(':MimicCompile csv with an output file writes it', function()
+    local target = dir .. '/tracks.csv'
+    local written = wait_for(function(done)
+      mimic.compile(buf, 'csv', target, done)
+    end)
+    assert(vim.fn.filereadable(written) == 1, 'not written: ' .. tostring(written))
+    local text = table.concat(vim.fn.readfile(written), '\n')
+    assert(text:find('jaw'), 'csv lacks jaw: ' .. text:sub(1, 200))
+  end)
+
+  check('mimic.plot returns an SVG', function()
+    local svg = wait_for(function(done)
+      mimic.plot(buf, done)
+    end)
+    local text = table.concat(vim.fn.readfile(svg), '\n')
+    assert(text:find('<svg'), 'not an SVG: ' .. text:sub(1, 200))
+  end)
+end
+
+vim.fn.delete(dir, 'rf')
+finish()

@@ -1,0 +1,123 @@
+#!/usr/bin/env python3
+"""A stand-in for mimic-ls that answers just enough LSP for e2e.lua.
+
+It exists to test the *test*: editors/test.sh runs e2e.lua against it on every
+run, so the harness (requests, waits, rename application, compile/plot
+commands) is known to work before the real server is wired in with MIMIC_LS.
+It knows nothing about MIMIC beyond a few text searches, and its answers are
+canned: it is not a reference for the real server.
+"""
+
+import json
+import re
+import sys
+
+docs = {}
+
+
+def send(msg):
+    body = json.dumps(msg).encode()
+    sys.stdout.buffer.write(b"Content-Length: %d\r\n\r\n" % len(body) + body)
+    sys.stdout.buffer.flush()
+
+
+def read():
+    length = None
+    while True:
+        line = sys.stdin.buffer.readline()
+        if not line:
+            return None
+        line = line.strip()
+        if not line:
+            break
+        if line.lower().startswith(b"content-length:"):
+            length = int(line.split(b":")[1])
+    return json.loads(sys.stdin.buffer.read(length))
+
+
+def publish(uri):
+    diags = []
+    for i, line in enumerate(docs[uri].split("\n")):
+        if line.startswith("def broken"):
+            diags.append({
+                "range": {"start": {"line": i, "character": 13}, "end": {"line": i, "character": 16}},
+                "severity": 1, "code": "E0301", "source": "mimic",
+                "message": "a fade cannot take oscillation parameters (min)",
+            })
+    send({"jsonrpc": "2.0", "method": "textDocument/publishDiagnostics",
+          "params": {"uri": uri, "diagnostics": diags}})
+
+
+def word_at(text, line, character):
+    row = text.split("\n")[line]
+    for m in re.finditer(r"[A-Za-z_]\w*", row):
+        if m.start() <= character <= m.end():
+            return m.group()
+    return None
+
+
+def handle(msg):
+    method, params = msg.get("method"), msg.get("params") or {}
+    if method == "initialize":
+        return {"capabilities": {
+            "textDocumentSync": 1, "hoverProvider": True, "renameProvider": True,
+            "codeLensProvider": {"resolveProvider": False},
+            "executeCommandProvider": {"commands": ["mimic.compile", "mimic.plot"]},
+        }, "serverInfo": {"name": "mock-mimic-ls"}}
+    if method == "textDocument/didOpen":
+        docs[params["textDocument"]["uri"]] = params["textDocument"]["text"]
+        publish(params["textDocument"]["uri"])
+    elif method == "textDocument/didChange":
+        docs[params["textDocument"]["uri"]] = params["contentChanges"][-1]["text"]
+        publish(params["textDocument"]["uri"])
+    elif method == "textDocument/hover":
+        text = docs[params["textDocument"]["uri"]]
+        pos = params["position"]
+        ch = text.split("\n")[pos["line"]][pos["character"]]
+        value = {"[": "**parallel** 0 s → 132 s", "{": "**sequence** 0 s → 262 s"}.get(ch)
+        return {"contents": {"kind": "markdown", "value": value}} if value else None
+    elif method == "textDocument/codeLens":
+        zero = {"line": 2, "character": 0}
+        return [{"range": {"start": zero, "end": zero},
+                 "command": {"title": "sequence 0 s → 262 s", "command": ""}}]
+    elif method == "textDocument/rename":
+        uri = params["textDocument"]["uri"]
+        text = docs[uri]
+        name = word_at(text, params["position"]["line"], params["position"]["character"])
+        edits = []
+        for i, row in enumerate(text.split("\n")):
+            for m in re.finditer(r"\b%s\b" % re.escape(name), row):
+                edits.append({"range": {"start": {"line": i, "character": m.start()},
+                                        "end": {"line": i, "character": m.end()}},
+                              "newText": params["newName"]})
+        return {"changes": {uri: edits}}
+    elif method == "workspace/executeCommand":
+        arg = params["arguments"][0]
+        if params["command"] == "mimic.plot":
+            return {"svg": '<svg xmlns="http://www.w3.org/2000/svg"></svg>'}
+        text = ('{"duration": 262, "tracks": {"eyelid_right": [], "jaw": []}}'
+                if arg["format"] == "json" else "time,eyelid_right,jaw\n0,0,0\n")
+        if arg.get("output"):
+            with open(arg["output"], "w") as f:
+                f.write(text)
+            return {"written": arg["output"]}
+        return {"text": text}
+    elif method == "shutdown":
+        return None
+    elif method == "exit":
+        sys.exit(0)
+    return None
+
+
+def main():
+    while True:
+        msg = read()
+        if msg is None:
+            return
+        result = handle(msg)
+        if "id" in msg and "method" in msg:
+            send({"jsonrpc": "2.0", "id": msg["id"], "result": result})
+
+
+if __name__ == "__main__":
+    main()

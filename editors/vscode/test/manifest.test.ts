@@ -1,0 +1,45 @@
+// Checks package.json against what the extension code and the docs promise.
+import assert from "node:assert/strict";
+import { readFileSync } from "node:fs";
+import { join } from "node:path";
+import { test } from "node:test";
+
+const root = join(__dirname, "..", "..");
+const pkg = JSON.parse(readFileSync(join(root, "package.json"), "utf8"));
+
+test("languages and grammars", () => {
+  const langs = Object.fromEntries(pkg.contributes.languages.map((l: { id: string }) => [l.id, l]));
+  assert.deepEqual(langs.mimic.extensions, [".mimic"]);
+  assert.deepEqual(langs["mimic-xpr"].extensions, [".xpr"]);
+  const grammars = pkg.contributes.grammars.map((g: { scopeName: string; path: string }) => [g.scopeName, g.path]);
+  assert.deepEqual(grammars, [
+    ["source.mimic", "./syntaxes/mimic.tmLanguage.json"],
+    ["source.mimic-xpr", "./syntaxes/mimic-xpr.tmLanguage.json"],
+  ]);
+});
+
+test("settings and defaults", () => {
+  const p = pkg.contributes.configuration.properties;
+  assert.equal(p["mimic.profile"].default, "");
+  assert.equal(p["mimic.rate"].default, 60);
+  assert.equal(p["mimic.inlayHints.enable"].default, true);
+  assert.equal(p["mimic.server.path"].default, "mimic-ls");
+  assert.deepEqual(p["mimic.trace.server"].enum, ["off", "messages", "verbose"]);
+});
+
+test("commands", () => {
+  const titles = pkg.contributes.commands.map((c: { category: string; title: string; command: string }) => `${c.command}=${c.category}: ${c.title}`);
+  for (const t of ["mimic.compileJson=MIMIC: Compile to JSON", "mimic.compileCsv=MIMIC: Compile to CSV", "mimic.showCurves=MIMIC: Show curves"]) {
+    assert.ok(titles.includes(t), `${t} in ${titles}`);
+  }
+});
+
+test("language configuration and snippets", () => {
+  const conf = JSON.parse(readFileSync(join(root, "language-configuration.json"), "utf8"));
+  assert.equal(conf.comments.lineComment, "//");
+  assert.deepEqual(conf.comments.blockComment, ["/*", "*/"]);
+  assert.ok(conf.indentationRules.increaseIndentPattern);
+  const snippets = JSON.parse(readFileSync(join(root, "snippets", "mimic.json"), "utf8"));
+  const prefixes = Object.values(snippets).map((s) => (s as { prefix: string }).prefix);
+  for (const p of ["main", "def", "defxpr", "fade", "osc", "keyframes"]) assert.ok(prefixes.includes(p), `snippet ${p}`);
+});
