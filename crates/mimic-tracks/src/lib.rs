@@ -7,6 +7,7 @@
 //! limit or values that overflow binary64.
 
 pub mod curve;
+pub mod generate;
 pub mod instants;
 pub mod output;
 pub mod plot;

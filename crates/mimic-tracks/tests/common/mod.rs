@@ -2,6 +2,8 @@
 
 #![allow(dead_code)]
 
+pub mod random;
+
 use std::collections::BTreeMap;
 
 use mimic_analysis::{Analysis, Config, Diagnostic, NoFiles, ResolvedProgram, analyze};
