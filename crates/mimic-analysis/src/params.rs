@@ -273,19 +273,21 @@ fn token_range(token: &SyntaxToken) -> (u32, u32) {
 
 /// The range of a node without leading and trailing trivia.
 pub fn node_range(node: &SyntaxNode) -> (u32, u32) {
-    let mut tokens = node
-        .descendants_with_tokens()
-        .filter_map(|e| e.into_token())
-        .filter(|t| !t.kind().is_trivia());
-    match tokens.next() {
-        Some(first) => {
-            let last = tokens.last().unwrap_or_else(|| first.clone());
+    let whole = node.text_range();
+    let inside = |t: &SyntaxToken| whole.contains_range(t.text_range());
+    let mut first = node.first_token();
+    while let Some(t) = first.as_ref().filter(|t| t.kind().is_trivia() && inside(t)) {
+        first = t.next_token();
+    }
+    let mut last = node.last_token();
+    while let Some(t) = last.as_ref().filter(|t| t.kind().is_trivia() && inside(t)) {
+        last = t.prev_token();
+    }
+    match (first.filter(inside), last.filter(inside)) {
+        (Some(first), Some(last)) if first.text_range().start() <= last.text_range().end() => {
             (token_range(&first).0, token_range(&last).1)
         }
-        None => {
-            let r = node.text_range();
-            (r.start().into(), r.end().into())
-        }
+        _ => (whole.start().into(), whole.end().into()),
     }
 }
 

@@ -65,6 +65,22 @@ impl Ratio {
     /// `k = 2` (`self` is the frequency).
     pub fn nth_step(self, m: i64, k: i64) -> Option<Time> {
         if let Ratio::Exact { num, den } = self {
+            // The common case in 64 bits: much faster than 128-bit division.
+            if let (Ok(num), Ok(den)) = (i64::try_from(num), i64::try_from(den))
+                && let Some(scaled) = m
+                    .checked_mul(NANOS_PER_SECOND)
+                    .and_then(|x| x.checked_mul(den))
+                && let Some(divisor) = num.checked_mul(k)
+            {
+                let (q, r) = (scaled / divisor, scaled % divisor);
+                let away = if scaled < 0 { -1 } else { 1 };
+                let rounded = if 2 * (r as i128).abs() >= divisor as i128 {
+                    q + away
+                } else {
+                    q
+                };
+                return Some(Time::from_nanos(rounded));
+            }
             let scaled = (m as i128)
                 .checked_mul(NANOS_PER_SECOND as i128)
                 .and_then(|x| x.checked_mul(den));
@@ -89,6 +105,12 @@ impl Ratio {
     /// a wave of frequency `self` at `τ` after its start, in `[0, 1)`.
     pub fn phase(self, tau: Time) -> f64 {
         if let Ratio::Exact { num, den } = self {
+            if let (Ok(num), Ok(den)) = (i64::try_from(num), i64::try_from(den))
+                && let Some(scaled) = tau.nanos().checked_mul(num)
+                && let Some(divisor) = den.checked_mul(NANOS_PER_SECOND)
+            {
+                return scaled.rem_euclid(divisor) as f64 / divisor as f64;
+            }
             let scaled = (tau.nanos() as i128).checked_mul(num);
             let divisor = den.checked_mul(NANOS_PER_SECOND as i128);
             if let (Some(scaled), Some(divisor)) = (scaled, divisor) {
@@ -132,6 +154,28 @@ mod tests {
         assert_eq!(freq.phase(Time::from_nanos(1_250_000_000)), 0.5);
         assert_eq!(freq.phase(Time::from_nanos(2_500_000_000)), 0.0);
         assert_eq!(freq.phase(Time::from_nanos(625_000_000)), 0.25);
+    }
+
+    #[test]
+    fn wide_and_narrow_arithmetic_agree() {
+        // A denominator beyond 64 bits takes the 128-bit path.
+        let wide = Ratio::Exact {
+            num: 4 * 10i128.pow(20),
+            den: 10i128.pow(21),
+        };
+        let narrow = Ratio::new(4, 10).unwrap();
+        for m in [-7, 0, 1, 3, 1001] {
+            assert_eq!(wide.nth_step(m, 2), narrow.nth_step(m, 2), "m = {m}");
+        }
+        let tau = Time::from_nanos(3_125_000_001);
+        assert!((wide.phase(tau) - narrow.phase(tau)).abs() < 1e-15);
+        assert_eq!(
+            narrow.nth_step(-1, 2),
+            Some(Time::from_nanos(-1_250_000_000))
+        );
+        let third = Ratio::new(3, 1).unwrap();
+        assert_eq!(third.nth_step(-1, 1), Some(Time::from_nanos(-333_333_333)));
+        assert_eq!(third.nth_step(-2, 1), Some(Time::from_nanos(-666_666_667)));
     }
 
     #[test]

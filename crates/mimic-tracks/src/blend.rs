@@ -1,7 +1,7 @@
 //! Blending of the active actions of one parameter (spec 7), as a sweep over
 //! the sampling instants in time order.
 
-use mimic_analysis::{AtomicAction, Blend, Time};
+use mimic_analysis::{AtomicAction, Blend, Curve, Shape, Time};
 
 use crate::curve::{Side, evaluate};
 
@@ -14,6 +14,8 @@ pub struct Sweep<'a> {
     next_to_activate: usize,
     /// Actions activated at or before the current instant and not yet ended.
     live: Vec<usize>,
+    /// The earliest active end among `live`.
+    next_expiry: Time,
     rest: f64,
 }
 
@@ -32,28 +34,55 @@ impl<'a> Sweep<'a> {
             by_activation,
             next_to_activate: 0,
             live: Vec::new(),
+            next_expiry: Time::MAX,
             rest,
         }
     }
 
     /// The value at `t` and the left limit at `t`. Instants must not decrease
-    /// from one call to the next.
-    pub fn at(&mut self, t: Time) -> (f64, f64) {
+    /// from one call to the next. Unless `is_break`, no action starts, ends or
+    /// changes phase at `t`, so the left limit is the value.
+    pub fn at(&mut self, t: Time, is_break: bool) -> (f64, f64) {
+        self.advance(t);
+        let value = self.blend(t, Side::At);
+        let left = if is_break {
+            self.blend(t, Side::Before)
+        } else {
+            value
+        };
+        (value, left)
+    }
+
+    /// Whether every action active at `t` is linear around it (advancing the
+    /// sweep to `t`), so that the blend is linear there too.
+    pub fn is_linear_at(&mut self, t: Time) -> bool {
+        self.advance(t);
+        let actions = self.actions;
+        self.live.iter().all(|&i| is_linear_around(&actions[i], t))
+    }
+
+    fn advance(&mut self, t: Time) {
         while let Some(&i) = self.by_activation.get(self.next_to_activate) {
             match self.actions[i].active {
-                Some((act, _)) if act <= t => {
+                Some((act, end)) if act <= t => {
                     self.live.push(i);
+                    self.next_expiry = self.next_expiry.min(end);
                     self.next_to_activate += 1;
                 }
                 _ => break,
             }
         }
-        let actions = self.actions;
-        self.live
-            .retain(|&i| actions[i].active.is_some_and(|(_, end)| end >= t));
-        let value = self.blend(t, Side::At);
-        let left = self.blend(t, Side::Before);
-        (value, left)
+        if t > self.next_expiry {
+            let actions = self.actions;
+            let end_of = |i: usize| actions[i].active.map_or(Time::MIN, |(_, end)| end);
+            self.live.retain(|&i| end_of(i) >= t);
+            self.next_expiry = self
+                .live
+                .iter()
+                .map(|&i| end_of(i))
+                .min()
+                .unwrap_or(Time::MAX);
+        }
     }
 
     fn blend(&self, t: Time, side: Side) -> f64 {
@@ -94,5 +123,21 @@ impl<'a> Sweep<'a> {
         } else {
             self.rest + offsets
         }
+    }
+}
+
+/// Whether `action` is linear around `t` (not a breakpoint of it): a linear
+/// shape, or a fade holding a level.
+fn is_linear_around(action: &AtomicAction, t: Time) -> bool {
+    if action.shape == Shape::Linear {
+        return true;
+    }
+    match &action.curve {
+        Curve::Fade { fade_in, hold, .. } => {
+            let hold_start = action.start.saturating_add(*fade_in);
+            let hold_end = hold_start.saturating_add(*hold);
+            (hold_start < t && t < hold_end) || t > action.end
+        }
+        _ => false,
     }
 }

@@ -1,8 +1,10 @@
 //! The sampling instants of one track (spec 8): every frame and every
 //! breakpoint in `[0, T]`, sorted and distinct.
 //!
-//! Frames and oscillation half periods are generated lazily, so that a huge
-//! frequency or rate is counted, and refused, without being materialised.
+//! [`Instants`] generates frames and oscillation half periods lazily, so that
+//! a huge frequency or rate is counted, and refused, without being
+//! materialised; [`sample_instants`] builds the list once the count is known
+//! to be within the limit.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -177,6 +179,86 @@ impl Instants {
     }
 }
 
+/// Every frame `round(k·10⁹/R)` in `[0, T]`.
+pub fn frames(duration: Time, rate: Ratio) -> Vec<Time> {
+    let mut out = Vec::new();
+    let mut k = 0;
+    while let Some(t) = rate.nth_step(k, 1)
+        && t <= duration
+    {
+        out.push(t);
+        k += 1;
+    }
+    out
+}
+
+/// What a sampling instant is.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum InstantKind {
+    /// Only a frame.
+    Frame,
+    /// An oscillation's half period (and maybe a frame): a corner of a
+    /// triangle wave.
+    Wave,
+    /// A discrete breakpoint: a start, end, phase edge or keyframe time, the
+    /// only instants where the left limit can differ from the value.
+    Break,
+}
+
+/// The sorted distinct sampling instants of the track of `actions` (all on
+/// one parameter), each with its kind.
+pub fn sample_instants(
+    actions: &[&AtomicAction],
+    duration: Time,
+    frames: &[Time],
+) -> Vec<(Time, InstantKind)> {
+    let mut points = vec![Time::ZERO, duration];
+    let mut waves = Vec::new();
+    for action in actions {
+        breakpoints(action, &mut points);
+        if let Curve::Oscillation { frequency, .. } = &action.curve {
+            let to = action.end.min(duration);
+            if action.start < to {
+                let mut progression = Progression::new(action.start, *frequency, 2, Time::ZERO, to);
+                while let Some(t) = progression.pop() {
+                    waves.push(t);
+                }
+            }
+        }
+    }
+    points.retain(|t| Time::ZERO <= *t && *t <= duration);
+    points.sort_unstable();
+    points.dedup();
+    waves.sort_unstable();
+    waves.dedup();
+    let mut out = Vec::with_capacity(frames.len() + points.len() + waves.len());
+    let (mut f, mut p, mut w) = (0, 0, 0);
+    let far = Time::MAX;
+    loop {
+        let (tf, tp, tw) = (
+            frames.get(f).copied().unwrap_or(far),
+            points.get(p).copied().unwrap_or(far),
+            waves.get(w).copied().unwrap_or(far),
+        );
+        let t = tf.min(tp).min(tw);
+        if f >= frames.len() && p >= points.len() && w >= waves.len() {
+            break;
+        }
+        let kind = if tp == t {
+            InstantKind::Break
+        } else if tw == t {
+            InstantKind::Wave
+        } else {
+            InstantKind::Frame
+        };
+        f += usize::from(tf == t);
+        p += usize::from(tp == t);
+        w += usize::from(tw == t);
+        out.push((t, kind));
+    }
+    out
+}
+
 /// Pushes the discrete breakpoints of one action: start, activation, end,
 /// connect-hold end, phase edges and keyframe times.
 fn breakpoints(action: &AtomicAction, out: &mut Vec<Time>) {
@@ -232,6 +314,25 @@ mod tests {
                 .collect();
         // Half periods at -1, -0.25, 0.5, 1.25, 2.0 s.
         assert_eq!(instants, vec![0, 2, 4, 5, 8, 12]);
+    }
+
+    #[test]
+    fn materialised_instants_match_the_lazy_ones() {
+        let osc = oscillation(-1, 2, Ratio::new(2, 3).unwrap());
+        let rate = Ratio::new(7, 2).unwrap();
+        let duration = Time::from_secs(3);
+        let lazy: Vec<Time> = Instants::new([&osc], duration, rate).collect();
+        let listed = sample_instants(&[&osc], duration, &frames(duration, rate));
+        assert_eq!(lazy, listed.iter().map(|(t, _)| *t).collect::<Vec<_>>());
+        let breaks: Vec<Time> = listed
+            .iter()
+            .filter(|(_, k)| *k == InstantKind::Break)
+            .map(|(t, _)| *t)
+            .collect();
+        assert_eq!(
+            breaks,
+            vec![Time::ZERO, Time::from_secs(2), Time::from_secs(3)]
+        );
     }
 
     #[test]

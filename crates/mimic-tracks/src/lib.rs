@@ -19,10 +19,10 @@ mod blend;
 use std::collections::BTreeMap;
 use std::fmt;
 
-use mimic_analysis::{Name, Ratio, ResolvedProgram, Time};
+use mimic_analysis::{AtomicAction, Name, Ratio, ResolvedProgram, Time};
 
 pub use blend::Sweep;
-use instants::Instants;
+use instants::{InstantKind, Instants};
 use thin::{Sample, thin};
 
 /// The default `--max-samples`.
@@ -35,7 +35,7 @@ pub struct Options {
     pub rate: Ratio,
     /// The rate as written, for the output.
     pub rate_text: String,
-    /// Thinning tolerance `ε`.
+    /// Thinning tolerance `ε`; negative keeps every sample.
     pub tolerance: f64,
     /// The most distinct sample instants, summed over tracks.
     pub max_samples: u64,
@@ -142,7 +142,7 @@ pub fn compile(program: &ResolvedProgram, options: &Options) -> Result<Tracks, T
     for (i, action) in program.actions.iter().enumerate() {
         members.entry(&action.parameter).or_default().push(i);
     }
-    let instants: Vec<Instants> = members
+    let lazy: Vec<Instants> = members
         .values()
         .map(|ids| {
             Instants::new(
@@ -152,17 +152,29 @@ pub fn compile(program: &ResolvedProgram, options: &Options) -> Result<Tracks, T
             )
         })
         .collect();
-    check_sample_count(&instants, options.max_samples)?;
+    check_sample_count(&lazy, options.max_samples)?;
+    drop(lazy);
+    let frames = instants::frames(duration, options.rate);
 
     let mut tracks = BTreeMap::new();
     let mut clamped = Vec::new();
-    for ((name, ids), instants) in members.into_iter().zip(instants) {
+    for (name, ids) in members {
         let info = program.parameters.get(name).copied().unwrap_or_default();
+        let actions: Vec<&AtomicAction> = ids.iter().map(|&i| &program.actions[i]).collect();
         let mut sweep = Sweep::new(&program.actions, &ids, info.rest);
         let mut clamp = Clamp::new(name, info.min, info.max);
         let mut samples = Vec::new();
-        for t in instants {
-            let (value, left) = sweep.at(t);
+        for (t, kind) in instants::sample_instants(&actions, duration, &frames) {
+            // Between breakpoints and wave corners a blend of linear pieces
+            // is linear, so its frames would all be thinned away: skipping
+            // them leaves the output within the tolerance at every frame.
+            // (Clamping bends a linear blend, so ranged parameters keep them;
+            // a negative tolerance, "no thinning", keeps every frame.)
+            let skippable = info.min.is_none() && info.max.is_none() && options.tolerance >= 0.0;
+            if kind == InstantKind::Frame && skippable && sweep.is_linear_at(t) {
+                continue;
+            }
+            let (value, left) = sweep.at(t, kind == InstantKind::Break);
             for v in [value, left] {
                 if !v.is_finite() {
                     return Err(TracksError::NotFinite {

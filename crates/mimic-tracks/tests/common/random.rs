@@ -157,12 +157,14 @@ impl Gen {
         self.text += if sequence { "{\n" } else { "[\n" };
         let n = 1 + self.rng.below(4);
         let mut fixed = false;
+        let mut elastic_seen = false;
         for i in 0..n {
             let last = i == n - 1;
             match self.rng.below(10) {
                 0..=5 => {
                     let elastic = self.atomic(sequence, !sequence, indent + 1);
                     fixed |= !elastic;
+                    elastic_seen |= elastic;
                 }
                 6 | 7 if depth < 3 => {
                     let mods = self.modifiers(sequence, true);
@@ -189,14 +191,13 @@ impl Gen {
                 _ => {
                     let elastic = self.atomic(sequence, !sequence, indent + 1);
                     fixed |= !elastic;
+                    elastic_seen |= elastic;
                 }
             }
-            if last && !fixed {
-                let _ = writeln!(
-                    self.text,
-                    "{pad}  jaw <hold={},value=0.5>;",
-                    self.rng.decimal(0.1, 2.0)
-                );
+            // Elastic children start before 3 s; a fixed child of 5 s keeps
+            // every one of them inside the parallel.
+            if last && (!fixed || (elastic_seen && !sequence)) {
+                let _ = writeln!(self.text, "{pad}  jaw <hold=5,value=0.5>;");
             }
         }
         let _ = writeln!(self.text, "{pad}{}", if sequence { "}" } else { "]" });
