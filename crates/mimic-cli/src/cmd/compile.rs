@@ -1,0 +1,91 @@
+//! `mimic compile FILE`: the parameter tracks (spec section 8).
+
+use std::path::PathBuf;
+
+use mimic_tracks::output::{Format, write_tracks};
+use mimic_tracks::report::compile_with_diagnostics;
+
+use crate::Exit;
+use crate::driver::{CompileArgs, load, write_atomically};
+use crate::render;
+
+/// The output formats of `mimic compile`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, Default)]
+pub enum TracksFormat {
+    /// `{"duration": T, "rate": R, "tracks": {...}}`
+    #[default]
+    Json,
+    /// `parameter,time,value` rows.
+    Csv,
+    /// Per parameter its name, then `time value` lines.
+    Text,
+}
+
+/// Compile a program to one time/value track per parameter.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The program.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// Write the tracks here instead of standard output.
+    #[arg(short, long, value_name = "OUT")]
+    pub output: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: TracksFormat,
+    /// Sampling and configuration options.
+    #[command(flatten)]
+    pub compile: CompileArgs,
+}
+
+/// Compiles; any error exits 1 with the diagnostics on stderr and writes
+/// nothing.
+pub fn run(args: &Args) -> Exit {
+    let loaded = match load(&args.file, &args.compile) {
+        Ok(loaded) => loaded,
+        Err(exit) => return exit,
+    };
+    let (tracks, diagnostics) = match (&loaded.analysis.program, loaded.analysis.has_errors()) {
+        (Some(program), false) => compile_with_diagnostics(program, &loaded.options),
+        _ => (None, Vec::new()),
+    };
+    let has_errors = loaded.report(&diagnostics);
+    let Some(tracks) = tracks.filter(|_| !has_errors) else {
+        return Exit::Errors;
+    };
+    let format = match args.format {
+        TracksFormat::Json => Format::Json,
+        TracksFormat::Csv => Format::Csv,
+        TracksFormat::Text => Format::Text,
+    };
+    let mut bytes = Vec::new();
+    if write_tracks(&tracks, format, &mut bytes).is_err() {
+        return Exit::Failure;
+    }
+    emit_output(args.output.as_deref(), &bytes)
+}
+
+/// Writes `bytes` to `path` (atomically) or to standard output.
+pub fn emit_output(path: Option<&std::path::Path>, bytes: &[u8]) -> Exit {
+    use std::io::Write;
+    match path {
+        Some(path) => match write_atomically(path, bytes) {
+            Ok(()) => Exit::Success,
+            Err(message) => {
+                render::emit_plain_error(&message);
+                Exit::Failure
+            }
+        },
+        None => {
+            let mut stdout = std::io::stdout().lock();
+            if stdout
+                .write_all(bytes)
+                .and_then(|()| stdout.flush())
+                .is_err()
+            {
+                return Exit::Failure;
+            }
+            Exit::Success
+        }
+    }
+}

@@ -1,0 +1,7 @@
+//! One module per subcommand; each has `Args` (clap) and `run(args) -> Exit`.
+
+pub mod check;
+pub mod compile;
+pub mod parse;
+pub mod plot;
+pub mod timeline;

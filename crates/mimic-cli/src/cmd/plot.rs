@@ -1,0 +1,52 @@
+//! `mimic plot FILE -o curves.svg`: an SVG plot of the tracks.
+
+use std::path::PathBuf;
+
+use mimic_tracks::plot::render_svg;
+use mimic_tracks::report::compile_with_diagnostics;
+
+use crate::Exit;
+use crate::cmd::compile::emit_output;
+use crate::driver::{CompileArgs, load};
+use crate::render;
+
+/// Plot the tracks as SVG, like the paper's Figure 1.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The program.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The SVG file to write.
+    #[arg(short, long, value_name = "OUT")]
+    pub output: PathBuf,
+    /// Also draw every action's own curve before blending, labelled by its line.
+    #[arg(long)]
+    pub contributions: bool,
+    /// Sampling and configuration options.
+    #[command(flatten)]
+    pub compile: CompileArgs,
+}
+
+/// Compiles and plots; any error exits 1 and writes nothing.
+pub fn run(args: &Args) -> Exit {
+    let loaded = match load(&args.file, &args.compile) {
+        Ok(loaded) => loaded,
+        Err(exit) => return exit,
+    };
+    let (tracks, diagnostics) = match (&loaded.analysis.program, loaded.analysis.has_errors()) {
+        (Some(program), false) => compile_with_diagnostics(program, &loaded.options),
+        _ => (None, Vec::new()),
+    };
+    let has_errors = loaded.report(&diagnostics);
+    let (Some(program), Some(tracks)) = (&loaded.analysis.program, tracks.filter(|_| !has_errors))
+    else {
+        return Exit::Errors;
+    };
+    match render_svg(program, &tracks, args.contributions) {
+        Ok(svg) => emit_output(Some(&args.output), svg.as_bytes()),
+        Err(message) => {
+            render::emit_plain_error(&format!("cannot draw the plot: {message}"));
+            Exit::Failure
+        }
+    }
+}

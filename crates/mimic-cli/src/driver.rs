@@ -1,0 +1,233 @@
+//! Loading a program the way every subcommand does: read the file, find the
+//! project configuration, apply the command-line overrides, parse, analyse,
+//! and report diagnostics.
+
+use std::path::{Path, PathBuf};
+
+use mimic_analysis::config::Config;
+use mimic_analysis::{Analysis, Decimal, FsLoader, LineIndex, analyze};
+use mimic_syntax::TextRange;
+use mimic_tracks::Options;
+use mimic_tracks::report::rate_of;
+
+use crate::Exit;
+use crate::render::{self, Diagnostic, Severity};
+use crate::source::read_source;
+
+/// Options shared by the subcommands that compile.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct CompileArgs {
+    /// Frames per second (any positive decimal; default 60 or `rate` in mimic.toml).
+    #[arg(long, value_name = "R")]
+    pub rate: Option<String>,
+    /// Thinning tolerance (default 1e-6 or `tolerance` in mimic.toml).
+    #[arg(long, value_name = "E")]
+    pub tolerance: Option<String>,
+    /// Built-in profile: arkit, mpeg4, facs or paper.
+    #[arg(long, value_name = "NAME")]
+    pub profile: Option<String>,
+    /// A constant for `value=NAME` (repeatable), overriding mimic.toml.
+    #[arg(long = "define", value_name = "NAME=NUMBER")]
+    pub defines: Vec<String>,
+    /// The most distinct sample instants, summed over tracks.
+    #[arg(long, value_name = "N", default_value_t = mimic_tracks::DEFAULT_MAX_SAMPLES)]
+    pub max_samples: u64,
+}
+
+/// A program read, configured and analysed.
+pub struct Loaded {
+    /// The program's path as given.
+    pub path: PathBuf,
+    /// Its text.
+    pub text: String,
+    /// The configuration in force.
+    pub config: Config,
+    /// The analysis.
+    pub analysis: Analysis,
+    /// Sampling options.
+    pub options: Options,
+}
+
+/// A usage error: a one-line message and exit status 2.
+fn usage(message: String) -> Exit {
+    render::emit_plain_error(&message);
+    Exit::Failure
+}
+
+fn is_ident(s: &str) -> bool {
+    let mut chars = s.chars();
+    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// Applies the command-line overrides to `config` and `options`.
+fn apply_overrides(
+    args: &CompileArgs,
+    config: &mut Config,
+    options: &mut Options,
+) -> Result<(), Exit> {
+    if let Some(profile) = &args.profile {
+        config
+            .select_profile(profile)
+            .map_err(|e| usage(e.message))?;
+    }
+    for define in &args.defines {
+        let parsed = define.split_once('=').and_then(|(name, value)| {
+            let decimal = Decimal::parse(value.trim())?;
+            is_ident(name.trim()).then(|| (name.trim().to_string(), decimal))
+        });
+        let (name, value) = parsed.ok_or_else(|| {
+            usage(format!(
+                "--define `{define}`: write NAME=NUMBER, e.g. --define blink=0.15"
+            ))
+        })?;
+        config.constants.insert(name.into(), value);
+    }
+    *options = Options::from_config(config);
+    if let Some(rate) = &args.rate {
+        let (ratio, text) = Decimal::parse(rate)
+            .as_ref()
+            .and_then(rate_of)
+            .ok_or_else(|| {
+                usage(format!(
+                    "--rate `{rate}`: the frame rate must be a positive number"
+                ))
+            })?;
+        options.rate = ratio;
+        options.rate_text = text;
+    }
+    if let Some(tolerance) = &args.tolerance {
+        options.tolerance = tolerance
+            .parse::<f64>()
+            .ok()
+            .filter(|t| t.is_finite() && *t >= 0.0)
+            .ok_or_else(|| {
+                usage(format!(
+                    "--tolerance `{tolerance}`: must be a number 0 or more"
+                ))
+            })?;
+    }
+    options.max_samples = args.max_samples;
+    Ok(())
+}
+
+/// Reads, configures and analyses `path`; on an I/O, usage or
+/// configuration error prints it and returns the exit status.
+pub fn load(path: &Path, args: &CompileArgs) -> Result<Loaded, Exit> {
+    let text = read_source(path).map_err(|message| {
+        render::emit_plain_error(&message);
+        Exit::Failure
+    })?;
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let dir = if dir.as_os_str().is_empty() {
+        PathBuf::from(".")
+    } else {
+        dir
+    };
+    let mut config = match Config::discover(&dir) {
+        Ok(config) => config,
+        Err(error) => {
+            report_config_error(&error);
+            return Err(Exit::Errors);
+        }
+    };
+    let mut options = Options::default();
+    apply_overrides(args, &mut config, &mut options)?;
+    let parse = mimic_syntax::parse(&text);
+    let analysis = analyze(&text, &parse, &config, &FsLoader { dir });
+    Ok(Loaded {
+        path: path.to_path_buf(),
+        text,
+        config,
+        analysis,
+        options,
+    })
+}
+
+/// Prints a problem in `mimic.toml`, with a snippet when it has a range.
+fn report_config_error(error: &mimic_analysis::config::ConfigError) {
+    let (Some(path), Some((start, end))) = (&error.path, error.range) else {
+        render::emit_plain_error(&error.to_string());
+        return;
+    };
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let diagnostic = Diagnostic {
+        code: "E0701".into(),
+        severity: Severity::Error,
+        message: format!("invalid project configuration: {}", error.message),
+        range: TextRange::new((start as u32).into(), (end as u32).into()),
+        related: Vec::new(),
+        help: None,
+    };
+    let _ = render::emit(&path.display().to_string(), &text, &[diagnostic]);
+}
+
+/// The renderable form of an analysis diagnostic (related ranges in other
+/// files are reported with those files).
+pub fn convert(d: &mimic_analysis::Diagnostic) -> Diagnostic {
+    let range = |(a, b): (u32, u32)| TextRange::new(a.into(), b.max(a).into());
+    Diagnostic {
+        code: d.code.to_string(),
+        severity: match d.severity {
+            mimic_analysis::Severity::Error => Severity::Error,
+            mimic_analysis::Severity::Warning => Severity::Warning,
+        },
+        message: d.message.clone(),
+        range: range(d.range),
+        related: d
+            .related
+            .iter()
+            .filter(|r| r.file.is_none())
+            .map(|r| (range(r.range), r.message.clone()))
+            .collect(),
+        help: d.help.clone(),
+    }
+}
+
+impl Loaded {
+    /// Prints `extra` and the analysis diagnostics (and those of the
+    /// expression files) to standard error; whether any is an error.
+    pub fn report(&self, extra: &[mimic_analysis::Diagnostic]) -> bool {
+        let all: Vec<&mimic_analysis::Diagnostic> =
+            self.analysis.diagnostics.iter().chain(extra).collect();
+        let rendered: Vec<Diagnostic> = all.iter().map(|d| convert(d)).collect();
+        let name = self.path.display().to_string();
+        if !rendered.is_empty() && render::emit(&name, &self.text, &rendered).is_err() {
+            render::emit_plain_error(&format!("cannot print the diagnostics of `{name}`"));
+        }
+        let dir = self.path.parent().unwrap_or(Path::new("."));
+        for (file, xpr) in &self.analysis.expression_files {
+            if xpr.diagnostics.is_empty() {
+                continue;
+            }
+            let path = dir.join(file);
+            let text = std::fs::read_to_string(&path).unwrap_or_default();
+            let rendered: Vec<Diagnostic> = xpr.diagnostics.iter().map(convert).collect();
+            let _ = render::emit(&path.display().to_string(), &text, &rendered);
+        }
+        all.iter().any(|d| d.is_error())
+    }
+
+    /// The 1-based line of a byte offset.
+    pub fn line_of(&self, offset: u32) -> u32 {
+        LineIndex::new(&self.text).line(offset)
+    }
+}
+
+/// Writes `bytes` to `path` atomically: into a temporary file beside it,
+/// then renamed, so a failed run never leaves half a file.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    use std::io::Write;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut file = tempfile::NamedTempFile::new_in(dir)
+        .map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
+    file.write_all(bytes)
+        .and_then(|()| file.flush())
+        .map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
+    file.persist(path)
+        .map_err(|e| format!("cannot write `{}`: {}", path.display(), e.error))?;
+    Ok(())
+}

@@ -1,0 +1,193 @@
+//! Grammar of actions and keyframes (spec §2).
+
+use crate::SyntaxKind::{self, *};
+use crate::error::{SyntaxError, codes};
+use crate::grammar::{group, param_list, stray_run};
+use crate::parser::Parser;
+
+/// `action = IDENT [params] "(" keyframes ")" | IDENT [params] ";" | [params] group`.
+///
+/// Called at IDENT, `<`, `{`, `[` or `(`; always consumes a token.
+pub(crate) fn action(p: &mut Parser<'_>) {
+    match p.current() {
+        IDENT => named_or_keyframe_action(p),
+        L_PAREN => {
+            p.start(KEYFRAME_ACTION);
+            p.error(
+                SyntaxError::new(
+                    codes::MISSING_KEYFRAME_NAME,
+                    "keyframes without a parameter name",
+                    p.current_range(),
+                )
+                .with_help("write the animation parameter before `(`, as in `jaw ( 0 1; 0 0.5; )`"),
+            );
+            keyframes(p);
+            p.finish();
+        }
+        _ => group_action(p),
+    }
+}
+
+/// Tokens after `NAME [params]` that begin something else: the `;` is missing.
+fn follows_action(p: &Parser<'_>) -> bool {
+    let k = p.current();
+    p.at_eof()
+        || k.is_keyword()
+        || matches!(k, IDENT | L_ANGLE | L_BRACE | L_BRACK | R_BRACE | R_BRACK)
+}
+
+fn named_or_keyframe_action(p: &mut Parser<'_>) {
+    let checkpoint = p.checkpoint();
+    let name = p.current_text();
+    p.bump();
+    let params_closed = !p.at(L_ANGLE) || param_list(p);
+    if !(p.at(L_PAREN) || p.at(SEMICOLON) || follows_action(p)) {
+        stray_run(
+            p,
+            |p| p.at(L_PAREN) || p.at(SEMICOLON) || follows_action(p),
+            codes::UNEXPECTED_TOKEN,
+            "expected `;` or keyframes `( ... )` after the action",
+        );
+    }
+    if p.at(L_PAREN) {
+        p.start_at(checkpoint, KEYFRAME_ACTION);
+        keyframes(p);
+    } else {
+        p.start_at(checkpoint, NAMED_ACTION);
+        // After an unclosed `<`, the missing `>` is the one error reported.
+        if !p.eat(SEMICOLON) && params_closed {
+            p.error(
+                SyntaxError::new(
+                    codes::MISSING_SEMICOLON,
+                    format!("expected `;` after the action `{name}`"),
+                    p.after_prev(),
+                )
+                .with_help("end the action with `;`, or give it keyframes `( times ; values ; )`"),
+            );
+        }
+    }
+    p.finish();
+}
+
+/// `[params] group`; at `<`, `{` or `[`.
+fn group_action(p: &mut Parser<'_>) {
+    p.start(GROUP_ACTION);
+    let params_closed = !p.at(L_ANGLE) || param_list(p);
+    if p.at(L_BRACE) || p.at(L_BRACK) {
+        group(p);
+    } else if params_closed {
+        p.error(
+            SyntaxError::new(
+                codes::MISSING_GROUP,
+                "expected `{` or `[` after the parameters of a group",
+                p.after_prev(),
+            )
+            .with_help("parameters of a single action go after its name: `NAME <...>;`"),
+        );
+    }
+    p.finish();
+}
+
+/// How a section of keyframes ended.
+enum Section {
+    /// With its `;`.
+    Done,
+    /// At `)` without `;`.
+    MissingSemicolon,
+    /// At a token that ends the keyframes without `)`.
+    Unclosed,
+}
+
+/// True at a token that cannot be inside keyframes and starts something else.
+fn ends_keyframes(p: &Parser<'_>) -> bool {
+    let k = p.current();
+    p.at_eof()
+        || k.is_keyword()
+        || matches!(k, L_BRACE | R_BRACE | L_BRACK | R_BRACK | L_ANGLE)
+        || (k == IDENT && matches!(p.nth(1), L_ANGLE | L_PAREN))
+}
+
+/// `keyframes = "(" { NUMBER } ";" { NUMBER } ";" ")"`; at `(`.
+fn keyframes(p: &mut Parser<'_>) {
+    p.start(KEYFRAMES);
+    p.bump();
+    match section(p, KEY_TIMES) {
+        Section::Done => match section(p, KEY_VALUES) {
+            Section::Done => close_keyframes(p),
+            Section::MissingSemicolon => {
+                missing_semicolon(p, "values");
+                p.bump();
+            }
+            Section::Unclosed => missing_r_paren(p),
+        },
+        Section::MissingSemicolon => {
+            missing_semicolon(p, "times");
+            p.bump();
+        }
+        Section::Unclosed => missing_r_paren(p),
+    }
+    p.finish();
+}
+
+fn section(p: &mut Parser<'_>, kind: SyntaxKind) -> Section {
+    p.start(kind);
+    let result = loop {
+        match p.current() {
+            _ if ends_keyframes(p) => break Section::Unclosed,
+            NUMBER => p.bump(),
+            SEMICOLON => {
+                p.bump();
+                break Section::Done;
+            }
+            R_PAREN => break Section::MissingSemicolon,
+            _ => stray_run(
+                p,
+                |p| p.at(NUMBER) || p.at(SEMICOLON) || p.at(R_PAREN) || ends_keyframes(p),
+                codes::UNEXPECTED_IN_KEYFRAMES,
+                "keyframes hold only numbers: `( times ; values ; )`",
+            ),
+        }
+    };
+    p.finish();
+    result
+}
+
+fn close_keyframes(p: &mut Parser<'_>) {
+    loop {
+        if p.eat(R_PAREN) {
+            return;
+        }
+        if p.at(IDENT) || ends_keyframes(p) {
+            missing_r_paren(p);
+            return;
+        }
+        stray_run(
+            p,
+            |p| p.at(R_PAREN) || p.at(IDENT) || ends_keyframes(p),
+            codes::UNEXPECTED_IN_KEYFRAMES,
+            "expected `)` after the keyframe values",
+        );
+    }
+}
+
+fn missing_semicolon(p: &mut Parser<'_>, what: &str) {
+    p.error(
+        SyntaxError::new(
+            codes::MISSING_KEYFRAME_SEMICOLON,
+            format!("expected `;` after the keyframe {what}"),
+            p.after_prev(),
+        )
+        .with_help("keyframes are written `( times ; values ; )`"),
+    );
+}
+
+fn missing_r_paren(p: &mut Parser<'_>) {
+    p.error(
+        SyntaxError::new(
+            codes::MISSING_R_PAREN,
+            "expected `)` to close the keyframes",
+            p.after_prev(),
+        )
+        .with_help("keyframes are written `( times ; values ; )`"),
+    );
+}

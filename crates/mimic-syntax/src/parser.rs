@@ -1,0 +1,285 @@
+//! The parser's machinery: a cursor over the significant tokens that builds
+//! the green tree directly. The grammar itself is in [`crate::grammar`].
+//!
+//! Trivia (whitespace, comments) and ERROR_TOKENs (already reported by the
+//! lexer) are invisible to the grammar: they are attached to whatever node is
+//! open when the next significant token is added, so nodes start and end at
+//! significant tokens.
+
+use rowan::{GreenNode, TextRange, TextSize};
+
+use crate::SyntaxKind::{self, *};
+use crate::error::SyntaxError;
+use crate::lexer::Lexed;
+use crate::tree_builder::{Checkpoint, TreeBuilder};
+
+/// Groups nested deeper than this are reported and their contents kept flat.
+pub const MAX_NESTING: u32 = 256;
+
+/// A pseudo-kind returned by lookahead at the end of the input.
+pub(crate) const EOF: SyntaxKind = SyntaxKind::ERROR;
+
+pub(crate) struct Parser<'t> {
+    lexed: &'t Lexed<'t>,
+    /// Indices of the significant tokens (not trivia, not ERROR_TOKEN).
+    sig: &'t [u32],
+    /// Their kinds.
+    sig_kinds: &'t [SyntaxKind],
+    /// Next significant token (index into `sig`).
+    sp: usize,
+    /// Next raw token not yet added to the tree.
+    raw: usize,
+    builder: TreeBuilder,
+    pub(crate) errors: Vec<SyntaxError>,
+    /// Ranges in which lexer errors are replaced by a parser error.
+    pub(crate) suppressed: Vec<TextRange>,
+    /// Current group nesting.
+    pub(crate) depth: u32,
+    /// The closing brackets expected by the open groups, innermost last.
+    pub(crate) open: Vec<SyntaxKind>,
+}
+
+impl<'t> Parser<'t> {
+    pub(crate) fn new(lexed: &'t Lexed<'t>) -> Parser<'t> {
+        Parser {
+            lexed,
+            sig: &lexed.sig,
+            sig_kinds: &lexed.sig_kinds,
+            sp: 0,
+            raw: 0,
+            builder: TreeBuilder::new(lexed.text.len()),
+            errors: Vec::new(),
+            suppressed: Vec::new(),
+            depth: 0,
+            open: Vec::new(),
+        }
+    }
+
+    /// Returns the tree (the root node must be finished).
+    pub(crate) fn finish_tree(self) -> (GreenNode, Vec<SyntaxError>, Vec<TextRange>) {
+        (self.builder.finish(), self.errors, self.suppressed)
+    }
+
+    /// Adds every remaining token (the trailing trivia) to the open node.
+    pub(crate) fn bump_rest(&mut self) {
+        self.emit_raw_until(self.lexed.len());
+        self.sp = self.sig.len();
+    }
+
+    // ----- lookahead -----
+
+    /// The kind of the `n`-th significant token ahead, or [`EOF`].
+    pub(crate) fn nth(&self, n: usize) -> SyntaxKind {
+        self.sig_kinds.get(self.sp + n).copied().unwrap_or(EOF)
+    }
+
+    /// The kind of the current significant token, or [`EOF`].
+    pub(crate) fn current(&self) -> SyntaxKind {
+        self.nth(0)
+    }
+
+    pub(crate) fn at(&self, kind: SyntaxKind) -> bool {
+        self.current() == kind && !self.at_eof()
+    }
+
+    pub(crate) fn at_eof(&self) -> bool {
+        self.sp >= self.sig.len()
+    }
+
+    /// The range of the current token (empty at the end of the text at EOF).
+    pub(crate) fn current_range(&self) -> TextRange {
+        match self.sig.get(self.sp) {
+            Some(&i) => self.lexed.range(i as usize),
+            None => TextRange::empty(self.text_len()),
+        }
+    }
+
+    /// The text of the current token ("" at EOF).
+    pub(crate) fn current_text(&self) -> &'t str {
+        match self.sig.get(self.sp) {
+            Some(&i) => token_text(self.lexed, i as usize),
+            None => "",
+        }
+    }
+
+    pub(crate) fn text_len(&self) -> TextSize {
+        TextSize::new(self.lexed.text.len() as u32)
+    }
+
+    /// The end of the last significant token consumed (0 at the start).
+    pub(crate) fn prev_end(&self) -> TextSize {
+        match self.sp.checked_sub(1).and_then(|p| self.sig.get(p)) {
+            Some(&i) => TextSize::new(self.lexed.starts[i as usize + 1]),
+            None => TextSize::new(0),
+        }
+    }
+
+    /// An empty range just after the last significant token consumed.
+    pub(crate) fn after_prev(&self) -> TextRange {
+        TextRange::empty(self.prev_end())
+    }
+
+    /// True if a line break stands between the previous significant token
+    /// (or ERROR_TOKEN) and the current one.
+    pub(crate) fn newline_before_current(&self) -> bool {
+        let end = self
+            .sig
+            .get(self.sp)
+            .map_or(self.lexed.len(), |&i| i as usize);
+        let mut i = end;
+        while i > 0 {
+            i -= 1;
+            let kind = self.lexed.kinds[i];
+            if !kind.is_trivia() {
+                return false;
+            }
+            if kind != LINE_COMMENT && self.lexed.text(i).contains('\n') {
+                return true;
+            }
+        }
+        false
+    }
+
+    // ----- raw token access (for the bare file name of `defxpr`) -----
+
+    /// Index of the next raw token that is not trivia, and whether a line
+    /// break precedes it (counting from the next raw token).
+    pub(crate) fn next_raw_non_trivia(&self, from: usize) -> (usize, bool) {
+        let mut i = from;
+        let mut newline = false;
+        while i < self.lexed.len() && self.lexed.kinds[i].is_trivia() {
+            if self.lexed.kinds[i] != LINE_COMMENT && self.lexed.text(i).contains('\n') {
+                newline = true;
+            }
+            i += 1;
+        }
+        (i, newline)
+    }
+
+    pub(crate) fn raw_pos(&self) -> usize {
+        self.raw
+    }
+
+    pub(crate) fn raw_kind(&self, i: usize) -> Option<SyntaxKind> {
+        self.lexed.kinds.get(i).copied()
+    }
+
+    pub(crate) fn raw_range(&self, i: usize) -> TextRange {
+        self.lexed.range(i)
+    }
+
+    pub(crate) fn raw_text(&self, i: usize) -> &'t str {
+        token_text(self.lexed, i)
+    }
+
+    /// Adds raw tokens up to and including `last` to the current node.
+    pub(crate) fn bump_raw_through(&mut self, last: usize) {
+        self.emit_raw_until(last + 1);
+        while self.sp < self.sig.len() && (self.sig[self.sp] as usize) <= last {
+            self.sp += 1;
+        }
+    }
+
+    // ----- tree building -----
+
+    fn emit_raw_until(&mut self, end: usize) {
+        while self.raw < end {
+            let kind = self.lexed.kinds[self.raw];
+            if !self.builder.try_fixed_token(kind) {
+                self.builder.token(kind, token_text(self.lexed, self.raw));
+            }
+            self.raw += 1;
+        }
+    }
+
+    /// Adds the trivia before the current significant token to the open node.
+    fn flush_trivia(&mut self) {
+        let end = self
+            .sig
+            .get(self.sp)
+            .map_or(self.lexed.len(), |&i| i as usize);
+        self.emit_raw_until(end);
+    }
+
+    /// Opens a node at the current significant token.
+    pub(crate) fn start(&mut self, kind: SyntaxKind) {
+        self.flush_trivia();
+        self.builder.start_node(kind);
+    }
+
+    /// Opens a node at the next raw token, without adding trivia first.
+    pub(crate) fn start_here(&mut self, kind: SyntaxKind) {
+        self.builder.start_node(kind);
+    }
+
+    /// Closes the innermost open node.
+    pub(crate) fn finish(&mut self) {
+        self.builder.finish_node();
+    }
+
+    /// A place before the current significant token where a node can be opened later.
+    pub(crate) fn checkpoint(&mut self) -> Checkpoint {
+        self.flush_trivia();
+        self.builder.checkpoint()
+    }
+
+    /// Opens a node that starts at `checkpoint`.
+    pub(crate) fn start_at(&mut self, checkpoint: Checkpoint, kind: SyntaxKind) {
+        self.builder.start_node_at(checkpoint, kind);
+    }
+
+    /// Adds the current significant token (no-op at EOF).
+    pub(crate) fn bump(&mut self) {
+        if let Some(&i) = self.sig.get(self.sp) {
+            self.emit_raw_until(i as usize + 1);
+            self.sp += 1;
+        }
+    }
+
+    /// Adds the current token if it is of `kind`.
+    pub(crate) fn eat(&mut self, kind: SyntaxKind) -> bool {
+        if self.at(kind) {
+            self.bump();
+            true
+        } else {
+            false
+        }
+    }
+
+    /// Adds the current token wrapped in an ERROR node.
+    pub(crate) fn bump_error(&mut self) {
+        self.start(ERROR);
+        self.bump();
+        self.finish();
+    }
+
+    // ----- errors -----
+
+    pub(crate) fn error(&mut self, error: SyntaxError) {
+        self.errors.push(error);
+    }
+}
+
+fn token_text<'a>(lexed: &Lexed<'a>, i: usize) -> &'a str {
+    lexed.text(i)
+}
+
+/// How a token is named in messages: "`{`", "identifier `jaw`", "end of file".
+pub(crate) fn describe(kind: SyntaxKind, text: &str) -> String {
+    if let Some(fixed) = kind.fixed_text() {
+        return format!("`{fixed}`");
+    }
+    let short: String = text.chars().take(24).collect();
+    let short = if short.len() < text.len() {
+        format!("{short}…")
+    } else {
+        short
+    };
+    match kind {
+        IDENT => format!("name `{short}`"),
+        NUMBER => format!("number `{short}`"),
+        STRING => format!("string {short}"),
+        _ if kind == EOF && text.is_empty() => "end of file".to_string(),
+        _ => format!("`{short}`"),
+    }
+}

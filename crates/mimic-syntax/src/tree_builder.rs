@@ -1,0 +1,238 @@
+//! A green tree builder tuned for MIMIC: like rowan's `GreenNodeBuilder`,
+//! but tokens of fixed text (keywords, punctuation) are built once per
+//! parse, other short tokens are interned through a small direct-mapped
+//! cache keyed by their zero-padded text words, and small nodes made
+//! of tokens only are deduplicated the same way by the identity of their
+//! tokens. A cache miss only costs an allocation, never correctness.
+
+use rowan::{GreenNode, GreenToken, GreenTokenData, NodeOrToken};
+
+use crate::SyntaxKind;
+
+type Element = NodeOrToken<GreenNode, GreenToken>;
+
+/// Token texts longer than this are not interned (long comments, strings).
+const INTERN_MAX: usize = 8 * INTERN_WORDS;
+const INTERN_WORDS: usize = 3;
+
+/// Nodes of at most this many tokens (and no nodes) are deduplicated.
+const DEDUP_MAX: usize = 3;
+
+/// Bounds of log2 of the number of slots of each cache (sized by the input:
+/// a small file must not pay for a big cache).
+const MIN_CACHE_BITS: u32 = 6;
+const MAX_CACHE_BITS: u32 = 12;
+
+/// A position where a node can be started later (see [`TreeBuilder::start_node_at`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Checkpoint(usize);
+
+struct TokenSlot {
+    kind: SyntaxKind,
+    len: usize,
+    /// The text, zero-padded: compared word by word instead of `memcmp`.
+    words: [u64; INTERN_WORDS],
+    token: GreenToken,
+}
+
+struct NodeSlot {
+    kind: SyntaxKind,
+    children: [usize; DEDUP_MAX],
+    node: GreenNode,
+}
+
+pub(crate) struct TreeBuilder {
+    children: Vec<Element>,
+    parents: Vec<(SyntaxKind, usize)>,
+    fixed: Vec<Option<GreenToken>>,
+    tokens: Vec<Option<TokenSlot>>,
+    nodes: Vec<Option<NodeSlot>>,
+    cache_bits: u32,
+}
+
+const MUL: u64 = 0x517c_c1b7_2722_0a95;
+
+fn slot_of(hash: u64, bits: u32) -> usize {
+    (hash.wrapping_mul(MUL) >> (64 - bits)) as usize
+}
+
+/// A short text as zero-padded little-endian words.
+fn words(text: &[u8]) -> [u64; INTERN_WORDS] {
+    let mut buf = [0u8; INTERN_MAX];
+    buf[..text.len()].copy_from_slice(text);
+    let mut words = [0u64; INTERN_WORDS];
+    for (word, bytes) in words.iter_mut().zip(buf.chunks_exact(8)) {
+        let mut b = [0u8; 8];
+        b.copy_from_slice(bytes);
+        *word = u64::from_le_bytes(b);
+    }
+    words
+}
+
+fn token_hash(kind: SyntaxKind, len: usize, words: &[u64; INTERN_WORDS]) -> u64 {
+    let mut h = (kind as u64) << 8 | len as u64;
+    for &w in words {
+        h = (h.rotate_left(5) ^ w).wrapping_mul(MUL);
+    }
+    h
+}
+
+/// The address of a token: equal addresses mean the same interned token.
+fn token_id(token: &GreenToken) -> usize {
+    let data: &GreenTokenData = token;
+    data as *const GreenTokenData as usize
+}
+
+impl TreeBuilder {
+    /// A builder for a text of about `text_len` bytes.
+    pub(crate) fn new(text_len: usize) -> TreeBuilder {
+        let cache_bits = (text_len / 16)
+            .max(1)
+            .ilog2()
+            .clamp(MIN_CACHE_BITS, MAX_CACHE_BITS);
+        let slots = 1 << cache_bits;
+        TreeBuilder {
+            children: Vec::with_capacity(64),
+            parents: Vec::with_capacity(64),
+            fixed: vec![None; SyntaxKind::ERROR_TOKEN as usize + 1],
+            tokens: (0..slots).map(|_| None).collect(),
+            nodes: (0..slots).map(|_| None).collect(),
+            cache_bits,
+        }
+    }
+
+    /// The shared token of a keyword or punctuation kind.
+    #[inline]
+    fn fixed_token(&mut self, kind: SyntaxKind) -> Option<GreenToken> {
+        if !(kind.is_keyword() || kind.is_punct()) {
+            return None;
+        }
+        let slot = &mut self.fixed[kind as usize];
+        Some(match slot {
+            Some(token) => token.clone(),
+            None => {
+                let text = kind.fixed_text().unwrap_or_default();
+                slot.insert(GreenToken::new(kind.into(), text)).clone()
+            }
+        })
+    }
+
+    /// Adds a keyword or punctuation token, or returns false for other kinds.
+    #[inline]
+    pub(crate) fn try_fixed_token(&mut self, kind: SyntaxKind) -> bool {
+        match self.fixed_token(kind) {
+            Some(token) => {
+                self.children.push(NodeOrToken::Token(token));
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Adds a token to the open node.
+    pub(crate) fn token(&mut self, kind: SyntaxKind, text: &str) {
+        let token = if let Some(fixed) = self.fixed_token(kind) {
+            fixed
+        } else if text.len() <= INTERN_MAX {
+            let len = text.len();
+            let words = words(text.as_bytes());
+            let slot = &mut self.tokens[slot_of(token_hash(kind, len, &words), self.cache_bits)];
+            match slot {
+                Some(hit) if hit.kind == kind && hit.len == len && hit.words == words => {
+                    hit.token.clone()
+                }
+                _ => {
+                    let token = GreenToken::new(kind.into(), text);
+                    *slot = Some(TokenSlot {
+                        kind,
+                        len,
+                        words,
+                        token: token.clone(),
+                    });
+                    token
+                }
+            }
+        } else {
+            GreenToken::new(kind.into(), text)
+        };
+        self.children.push(NodeOrToken::Token(token));
+    }
+
+    /// Opens a node.
+    pub(crate) fn start_node(&mut self, kind: SyntaxKind) {
+        self.parents.push((kind, self.children.len()));
+    }
+
+    /// The current position, to open a node there later.
+    pub(crate) fn checkpoint(&self) -> Checkpoint {
+        Checkpoint(self.children.len())
+    }
+
+    /// Opens a node that starts at `checkpoint` (taken inside the current node).
+    pub(crate) fn start_node_at(&mut self, checkpoint: Checkpoint, kind: SyntaxKind) {
+        let lower = self.parents.last().map_or(0, |&(_, first)| first);
+        let first = checkpoint.0.clamp(lower, self.children.len());
+        self.parents.push((kind, first));
+    }
+
+    /// The identities of `children` if they are few tokens only.
+    fn leaf_key(children: &[Element]) -> Option<[usize; DEDUP_MAX]> {
+        if children.len() > DEDUP_MAX {
+            return None;
+        }
+        let mut key = [0usize; DEDUP_MAX];
+        for (slot, child) in key.iter_mut().zip(children) {
+            match child {
+                NodeOrToken::Token(token) => *slot = token_id(token),
+                NodeOrToken::Node(_) => return None,
+            }
+        }
+        Some(key)
+    }
+
+    /// Closes the innermost open node.
+    pub(crate) fn finish_node(&mut self) {
+        let Some((kind, first)) = self.parents.pop() else {
+            return;
+        };
+        let node = match Self::leaf_key(&self.children[first..]) {
+            Some(key) => {
+                let hash = key.iter().fold(kind as u64, |h, &id| {
+                    (h.rotate_left(5) ^ id as u64).wrapping_mul(MUL)
+                });
+                let slot = &mut self.nodes[slot_of(hash, self.cache_bits)];
+                match slot {
+                    Some(hit) if hit.kind == kind && hit.children == key => {
+                        self.children.truncate(first);
+                        hit.node.clone()
+                    }
+                    _ => {
+                        let node = GreenNode::new(kind.into(), self.children.drain(first..));
+                        // The slot keeps the node, so its tokens stay alive
+                        // and their addresses are not reused.
+                        *slot = Some(NodeSlot {
+                            kind,
+                            children: key,
+                            node: node.clone(),
+                        });
+                        node
+                    }
+                }
+            }
+            None => GreenNode::new(kind.into(), self.children.drain(first..)),
+        };
+        self.children.push(NodeOrToken::Node(node));
+    }
+
+    /// The finished tree: the single root node.
+    pub(crate) fn finish(mut self) -> GreenNode {
+        while !self.parents.is_empty() {
+            self.finish_node();
+        }
+        if let [NodeOrToken::Node(root)] = self.children.as_slice() {
+            return root.clone();
+        }
+        // Unbalanced use (never by this crate's parser): wrap what is there.
+        GreenNode::new(SyntaxKind::SOURCE_FILE.into(), self.children.drain(..))
+    }
+}
