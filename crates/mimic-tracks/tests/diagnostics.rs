@@ -133,3 +133,18 @@ fn every_code_has_a_fixture_that_produces_it() {
         );
     }
 }
+
+#[test]
+fn every_code_is_documented() {
+    let docs = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/diagnostics.md"),
+    )
+    .unwrap();
+    for code in Code::ALL {
+        let heading = format!("#### {} — {}", code.as_str(), code.summary());
+        assert!(
+            docs.contains(&heading),
+            "docs/diagnostics.md lacks `{heading}`"
+        );
+    }
+}
