@@ -1,0 +1,482 @@
+//! Completion: parameter names inside `< >` (only those valid for the
+//! action and not yet written), constants after `=`, names of animation
+//! parameters, macros and expressions where an action starts, keywords at
+//! the top level, and parameter names at the start of a `.xpr` line.
+
+use std::collections::BTreeSet;
+
+use mimic_analysis::params::{PARAM_NAMES, ParamName, Position, ValueRule};
+use mimic_syntax::SyntaxKind::{self, *};
+use mimic_syntax::{SyntaxNode, SyntaxToken, TextSize};
+
+use crate::db::{
+    DefInfo, FileKind, ProgramAnalysis, SourceFile, analysis, file_kind, parse, project_config,
+    text_of,
+};
+use crate::util::{token_before, token_range};
+use crate::{CompletionItem, CompletionKind};
+
+/// Where the cursor is.
+enum Context {
+    /// Inside `< >`, where a parameter name goes.
+    ParamName(SyntaxNode),
+    /// After `name=`.
+    ParamValue(String),
+    /// Where an action starts.
+    Action,
+    /// Between top-level items.
+    TopLevel,
+    /// Nothing to complete.
+    None,
+}
+
+/// The completions at `offset`.
+pub(crate) fn completions(
+    db: &dyn salsa::Database,
+    file: SourceFile,
+    offset: u32,
+) -> Vec<CompletionItem> {
+    match file_kind(file.path(db)) {
+        FileKind::Program => {}
+        FileKind::Expression => return xpr_completions(db, file, offset),
+        FileKind::Project => return Vec::new(),
+    }
+    let root = parse(db, file).syntax_node();
+    let analysis = analysis(db, file);
+    let (word, context) = context(&root, offset);
+    match context {
+        Context::ParamName(list) => param_names(&analysis, &list, word.as_ref()),
+        Context::ParamValue(name) => constants(&analysis, &name),
+        Context::Action => action_names(&analysis, &root, word.as_ref()),
+        Context::TopLevel => keywords(&root),
+        Context::None => Vec::new(),
+    }
+}
+
+/// The word being typed at `offset` and the context around it.
+fn context(root: &SyntaxNode, offset: u32) -> (Option<SyntaxToken>, Context) {
+    let touching = if offset == 0 {
+        None
+    } else {
+        root.token_at_offset(TextSize::from(offset)).left_biased()
+    };
+    if let Some(t) = &touching {
+        let (start, end) = token_range(t);
+        let within = start < offset && (offset < end || !closed(t));
+        let stop = match t.kind() {
+            LINE_COMMENT | NUMBER => start < offset,
+            BLOCK_COMMENT | STRING => within,
+            _ => false,
+        };
+        if stop {
+            return (None, Context::None);
+        }
+    }
+    let word = touching.filter(|t| {
+        (t.kind() == IDENT || t.kind().is_keyword()) && u32::from(t.text_range().start()) < offset
+    });
+    let before = match &word {
+        Some(w) => token_before(root, token_range(w).0),
+        None => token_before(root, offset),
+    };
+    if let Some(w) = &word
+        && let Some(parent) = w.parent()
+    {
+        match parent.kind() {
+            PARAM => {
+                let after_eq = parent
+                    .children_with_tokens()
+                    .filter_map(|e| e.into_token())
+                    .take_while(|t| t != w)
+                    .any(|t| t.kind() == EQ);
+                return if after_eq {
+                    (word.clone(), Context::ParamValue(param_name(&parent)))
+                } else {
+                    let list = parent.parent().filter(|l| l.kind() == PARAM_LIST);
+                    (word.clone(), list.map_or(Context::None, Context::ParamName))
+                };
+            }
+            NAMED_ACTION | KEYFRAME_ACTION => return (word, Context::Action),
+            MACRO_DEF | XPR_DEF if !w.kind().is_keyword() => return (word, Context::None),
+            _ => {}
+        }
+    }
+    let Some(before) = before else {
+        return (word, Context::TopLevel);
+    };
+    let parent = before.parent();
+    let parent_kind = parent.as_ref().map_or(SOURCE_FILE, |p| p.kind());
+    let context = match (before.kind(), parent_kind) {
+        (L_ANGLE | COMMA, PARAM_LIST) => parent.map_or(Context::None, Context::ParamName),
+        (COMMA, PARAM) | (L_ANGLE, _) => Context::None,
+        (EQ, PARAM) => parent.map_or(Context::None, |p| Context::ParamValue(param_name(&p))),
+        (L_BRACE | L_BRACK, SEQUENCE | PARALLEL) => Context::Action,
+        (SEMICOLON, NAMED_ACTION) | (R_PAREN, KEYFRAMES) => Context::Action,
+        (R_BRACE | R_BRACK, SEQUENCE | PARALLEL) => {
+            let holder = parent.as_ref().and_then(|p| p.parent()).map(|p| p.kind());
+            if holder == Some(GROUP_ACTION) {
+                Context::Action
+            } else {
+                Context::TopLevel
+            }
+        }
+        (STRING | SEMICOLON, XPR_DEF) => Context::TopLevel,
+        (kind, _) if is_top_level_error(&before, kind) => Context::TopLevel,
+        _ => Context::None,
+    };
+    (word, context)
+}
+
+/// Whether a comment or string token has its closing delimiter.
+fn closed(token: &SyntaxToken) -> bool {
+    let text = token.text();
+    match token.kind() {
+        BLOCK_COMMENT => text.len() >= 4 && text.ends_with("*/"),
+        STRING => text.len() >= 2 && text.ends_with('"'),
+        _ => true,
+    }
+}
+
+/// Whether `token` is a stray token at the top level (after which a
+/// definition or `main` may follow).
+fn is_top_level_error(token: &SyntaxToken, _kind: SyntaxKind) -> bool {
+    token
+        .parent()
+        .is_some_and(|p| p.kind() == ERROR && p.parent().is_some_and(|g| g.kind() == SOURCE_FILE))
+}
+
+/// The name of a PARAM node.
+fn param_name(param: &SyntaxNode) -> String {
+    param
+        .children_with_tokens()
+        .filter_map(|e| e.into_token())
+        .find(|t| t.kind() == IDENT)
+        .map(|t| t.text().to_string())
+        .unwrap_or_default()
+}
+
+/// The names written in a parameter list, except the one being typed.
+fn written(list: &SyntaxNode, word: Option<&SyntaxToken>) -> Vec<ParamName> {
+    list.children()
+        .filter(|p| p.kind() == PARAM)
+        .filter_map(|p| {
+            let name = p
+                .children_with_tokens()
+                .filter_map(|e| e.into_token())
+                .find(|t| t.kind() == IDENT)?;
+            if Some(&name) == word {
+                return None;
+            }
+            ParamName::from_word(name.text())
+        })
+        .collect()
+}
+
+/// The position of a parameter list; `None` for an atomic action whose
+/// kind is not known yet (fade or oscillation).
+fn position(
+    analysis: &ProgramAnalysis,
+    list: &SyntaxNode,
+    names: &[ParamName],
+) -> Option<Option<Position>> {
+    let holder = list.parent()?;
+    Some(match holder.kind() {
+        MAIN => Some(Position::Main),
+        GROUP_ACTION => Some(Position::Group),
+        KEYFRAME_ACTION => Some(Position::Keyframes),
+        NAMED_ACTION => {
+            let name = holder
+                .children_with_tokens()
+                .filter_map(|e| e.into_token())
+                .find(|t| t.kind() == IDENT)?;
+            match analysis.def(name.text()).map(|(_, d)| &d.kind) {
+                Some(DefInfo::Macro { .. }) => Some(Position::Macro),
+                Some(DefInfo::Expression { .. }) => Some(Position::Expression),
+                None if names.iter().any(|n| n.is_fade()) => Some(Position::Fade),
+                None if names.iter().any(|n| n.is_oscillation()) => Some(Position::Oscillation),
+                None => None,
+            }
+        }
+        _ => return None,
+    })
+}
+
+/// Whether `candidate` would repeat or conflict with a written name.
+fn taken(candidate: ParamName, names: &[ParamName]) -> bool {
+    names.iter().any(|&n| {
+        n == candidate
+            || matches!(
+                (n, candidate),
+                (ParamName::Shape(_), ParamName::Shape(_))
+                    | (ParamName::Blend(_), ParamName::Blend(_))
+                    | (
+                        ParamName::Left | ParamName::Right,
+                        ParamName::Left | ParamName::Right
+                    )
+                    | (
+                        ParamName::Freq | ParamName::Period,
+                        ParamName::Freq | ParamName::Period
+                    )
+            )
+    })
+}
+
+/// Parameter names (and snippets) for a parameter list.
+fn param_names(
+    analysis: &ProgramAnalysis,
+    list: &SyntaxNode,
+    word: Option<&SyntaxToken>,
+) -> Vec<CompletionItem> {
+    let names = written(list, word);
+    let Some(position) = position(analysis, list, &names) else {
+        return Vec::new();
+    };
+    let in_sequence = list
+        .parent()
+        .and_then(|action| action.parent())
+        .is_some_and(|group| group.kind() == SEQUENCE);
+    let allowed = |n: ParamName| match position {
+        Some(p) => n.allowed_on(p),
+        None => n.allowed_on(Position::Fade) || n.allowed_on(Position::Oscillation),
+    };
+    let mut items = Vec::new();
+    let fade_like = matches!(position, None | Some(Position::Fade | Position::Expression));
+    let fade_written = names.iter().any(|n| {
+        matches!(
+            n,
+            ParamName::In | ParamName::Hold | ParamName::Out | ParamName::Value
+        )
+    });
+    if fade_like && !fade_written {
+        let value = if position == Some(Position::Expression) {
+            "1"
+        } else {
+            "0.5"
+        };
+        items.push(snippet(
+            "fade",
+            "in, hold, out, value",
+            &format!("in=${{1:1}},hold=${{2:1}},out=${{3:1}},value=${{4:{value}}}"),
+        ));
+    }
+    let oscillation_like = matches!(position, None | Some(Position::Oscillation));
+    let oscillation_written = names.iter().any(|n| {
+        matches!(
+            n,
+            ParamName::Min | ParamName::Max | ParamName::Freq | ParamName::Period
+        )
+    });
+    if oscillation_like && !oscillation_written {
+        items.push(snippet(
+            "oscillation",
+            "min, max, period",
+            "min=${1},max=${2},period=${3}",
+        ));
+    }
+    for word in PARAM_NAMES {
+        let Some(name) = ParamName::from_word(word) else {
+            continue;
+        };
+        if !allowed(name) || taken(name, &names) || (name == ParamName::Right && in_sequence) {
+            continue;
+        }
+        let insert_text = match name.value_rule() {
+            ValueRule::Required => format!("{word}="),
+            ValueRule::Optional | ValueRule::None => word.to_string(),
+        };
+        let detail = crate::param_docs::doc(word).map(|d| d.short.to_string());
+        items.push(CompletionItem {
+            label: word.to_string(),
+            kind: CompletionKind::ParameterName,
+            detail,
+            insert_text,
+            is_snippet: false,
+        });
+    }
+    items
+}
+
+/// A snippet item.
+fn snippet(label: &str, detail: &str, body: &str) -> CompletionItem {
+    CompletionItem {
+        label: label.to_string(),
+        kind: CompletionKind::Snippet,
+        detail: Some(detail.to_string()),
+        insert_text: body.to_string(),
+        is_snippet: true,
+    }
+}
+
+/// The constants, after `name=` for a numeric parameter.
+fn constants(analysis: &ProgramAnalysis, name: &str) -> Vec<CompletionItem> {
+    let numeric = ParamName::from_word(name).is_some_and(|n| n.value_rule() != ValueRule::None);
+    if !numeric {
+        return Vec::new();
+    }
+    analysis
+        .config
+        .config
+        .constants
+        .iter()
+        .map(|(name, value)| CompletionItem {
+            label: name.to_string(),
+            kind: CompletionKind::Constant,
+            detail: Some(format!("= {}", value.to_f64())),
+            insert_text: name.to_string(),
+            is_snippet: false,
+        })
+        .collect()
+}
+
+/// `range 0 … 1 · rest 0`.
+fn parameter_detail(info: &mimic_analysis::ParameterInfo) -> String {
+    let bound = |b: Option<f64>, none: &str| b.map_or(none.to_string(), |v| v.to_string());
+    let range = if info.min.is_none() && info.max.is_none() {
+        "no range".to_string()
+    } else {
+        format!(
+            "range {} … {}",
+            bound(info.min, "−∞"),
+            bound(info.max, "+∞")
+        )
+    };
+    format!("{range} · rest {}", info.rest)
+}
+
+/// Animation parameters, macros and expressions, where an action starts.
+fn action_names(
+    analysis: &ProgramAnalysis,
+    root: &SyntaxNode,
+    word: Option<&SyntaxToken>,
+) -> Vec<CompletionItem> {
+    let config = &analysis.config.config;
+    let mut items = Vec::new();
+    let mut seen = BTreeSet::new();
+    for (i, def) in analysis.defs.iter().enumerate() {
+        if def.duplicate || !seen.insert(def.name.to_string()) {
+            continue;
+        }
+        let (kind, detail) = match &def.kind {
+            DefInfo::Macro { group } => {
+                let duration = analysis.program.as_ref().and_then(|p| {
+                    let range = (*group)?;
+                    p.timeline
+                        .iter()
+                        .find(|e| e.range == range && e.kind.is_group())
+                });
+                let detail = match duration {
+                    Some(e) => format!(
+                        "macro · {}",
+                        crate::util::secs(e.end.saturating_sub(e.start))
+                    ),
+                    None => "macro".to_string(),
+                };
+                (CompletionKind::Macro, detail)
+            }
+            DefInfo::Expression { path, .. } => (
+                CompletionKind::Expression,
+                format!("expression · {}", path.as_deref().unwrap_or("?")),
+            ),
+        };
+        let _ = i;
+        items.push(item(&def.name, kind, Some(detail)));
+    }
+    for (name, info) in &config.parameters {
+        if seen.insert(name.to_string()) {
+            items.push(item(
+                name,
+                CompletionKind::AnimationParameter,
+                Some(parameter_detail(info)),
+            ));
+        }
+    }
+    if !config.has_profile() {
+        // Without a profile, the parameters this program already uses.
+        for token in root
+            .descendants_with_tokens()
+            .filter_map(|e| e.into_token())
+        {
+            if token.kind() == IDENT
+                && Some(&token) != word
+                && token
+                    .parent()
+                    .is_some_and(|p| matches!(p.kind(), NAMED_ACTION | KEYFRAME_ACTION))
+                && seen.insert(token.text().to_string())
+            {
+                items.push(item(
+                    token.text(),
+                    CompletionKind::AnimationParameter,
+                    Some("used in this program".to_string()),
+                ));
+            }
+        }
+    }
+    items
+}
+
+/// A plain item.
+fn item(label: &str, kind: CompletionKind, detail: Option<String>) -> CompletionItem {
+    CompletionItem {
+        label: label.to_string(),
+        kind,
+        detail,
+        insert_text: label.to_string(),
+        is_snippet: false,
+    }
+}
+
+/// The keywords, at the top level (`main` only while there is none).
+fn keywords(root: &SyntaxNode) -> Vec<CompletionItem> {
+    let has_main = root.children().any(|n| n.kind() == MAIN);
+    let mut items = vec![
+        item(
+            "def",
+            CompletionKind::Keyword,
+            Some("def NAME { ... }: a macro".to_string()),
+        ),
+        item(
+            "defxpr",
+            CompletionKind::Keyword,
+            Some("defxpr NAME \"file.xpr\": an expression".to_string()),
+        ),
+    ];
+    if !has_main {
+        items.push(item(
+            "main",
+            CompletionKind::Keyword,
+            Some("main { ... }: the program".to_string()),
+        ));
+    }
+    items
+}
+
+/// In an expression file, the profile's parameters at the start of a line.
+fn xpr_completions(db: &dyn salsa::Database, file: SourceFile, offset: u32) -> Vec<CompletionItem> {
+    let text = text_of(db, file);
+    let line_start = text[..offset as usize].rfind('\n').map_or(0, |i| i + 1);
+    let typed = &text[line_start..offset as usize];
+    if !typed
+        .trim_start()
+        .chars()
+        .all(|c| c.is_ascii_alphanumeric() || c == '_')
+    {
+        return Vec::new();
+    }
+    let config = project_config(db, file);
+    config
+        .config
+        .parameters
+        .iter()
+        .map(|(name, info)| {
+            item(
+                name,
+                CompletionKind::AnimationParameter,
+                Some(parameter_detail(info)),
+            )
+        })
+        .collect()
+}
+
+#[cfg(test)]
+#[path = "completion_tests.rs"]
+mod tests;

@@ -1,0 +1,363 @@
+//! The salsa database: inputs (file texts and their links, settings) and
+//! the core queries (parse, project configuration, analysis).
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+
+use mimic_analysis::config::{Config, ConfigError, PROJECT_FILE};
+use mimic_analysis::names::{DefKind, Use};
+use mimic_analysis::xpr::Level;
+use mimic_analysis::{
+    Decimal, Diagnostic, ExpressionFile, ExpressionLoader, Name, ResolvedProgram,
+    parse_expression_file,
+};
+use mimic_syntax::Parse;
+
+use crate::line_index::LineIndex;
+use crate::util::node_range;
+use crate::{FileId, Settings};
+
+/// Executed queries, recorded while enabled (for tests of incrementality).
+#[derive(Default)]
+pub(crate) struct QueryLog {
+    pub(crate) enabled: AtomicBool,
+    pub(crate) entries: Mutex<Vec<String>>,
+}
+
+/// The database: salsa storage and the query log.
+#[salsa::db]
+#[derive(Clone)]
+pub(crate) struct Database {
+    storage: salsa::Storage<Self>,
+    pub(crate) log: Arc<QueryLog>,
+}
+
+impl Database {
+    /// An empty database.
+    pub(crate) fn new() -> Database {
+        let log = Arc::new(QueryLog::default());
+        let events = Arc::clone(&log);
+        let storage = salsa::Storage::new(Some(Box::new(move |event: salsa::Event| {
+            if let salsa::EventKind::WillExecute { database_key } = event.kind
+                && events.enabled.load(Ordering::Relaxed)
+            {
+                let entry = format!("{database_key:?}");
+                if let Ok(mut entries) = events.entries.lock() {
+                    entries.push(entry);
+                }
+            }
+        })));
+        Database { storage, log }
+    }
+}
+
+#[salsa::db]
+impl salsa::Database for Database {}
+
+/// What the files a program reads are: its `defxpr` targets (by the path as
+/// written) and the candidate project files (nearest folder first).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub(crate) struct Links {
+    /// `defxpr` file names as written → their inputs.
+    pub(crate) xprs: BTreeMap<String, SourceFile>,
+    /// `mimic.toml` in the file's folder and every folder above it.
+    pub(crate) configs: Vec<SourceFile>,
+}
+
+/// A file: an open document or a file on disk (`None` when missing).
+#[salsa::input(debug)]
+pub(crate) struct SourceFile {
+    /// The host's id of the file.
+    #[returns(copy)]
+    pub(crate) id: FileId,
+    /// The absolute, normalised path.
+    #[returns(ref)]
+    pub(crate) path: PathBuf,
+    /// The text, `None` when the file does not exist or is not UTF-8.
+    #[returns(clone)]
+    pub(crate) text: Option<Arc<str>>,
+    /// The files it reads.
+    #[returns(clone)]
+    pub(crate) links: Arc<Links>,
+}
+
+/// The editor settings.
+#[salsa::input(singleton)]
+pub(crate) struct Workspace {
+    /// The settings.
+    #[returns(ref)]
+    pub(crate) settings: Settings,
+}
+
+/// What a file is, by its name.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub(crate) enum FileKind {
+    /// A `.mimic` program (any other name too).
+    Program,
+    /// A `.xpr` expression file.
+    Expression,
+    /// `mimic.toml`.
+    Project,
+}
+
+/// The kind of the file at `path`.
+pub(crate) fn file_kind(path: &Path) -> FileKind {
+    if path.file_name().is_some_and(|n| n == PROJECT_FILE) {
+        FileKind::Project
+    } else if path.extension().is_some_and(|e| e == "xpr") {
+        FileKind::Expression
+    } else {
+        FileKind::Program
+    }
+}
+
+/// The text of `file`, empty when it is missing.
+pub(crate) fn text_of(db: &dyn salsa::Database, file: SourceFile) -> Arc<str> {
+    file.text(db).unwrap_or_else(|| Arc::from(""))
+}
+
+/// The syntax tree of a program. Never backdated: any change of the text
+/// changes the lossless tree, so comparing trees would be wasted work.
+#[salsa::tracked(returns(clone), no_eq)]
+pub(crate) fn parse(db: &dyn salsa::Database, file: SourceFile) -> Parse {
+    mimic_syntax::parse(&text_of(db, file))
+}
+
+/// The line index of any file.
+#[salsa::tracked(returns(clone))]
+pub(crate) fn line_index(db: &dyn salsa::Database, file: SourceFile) -> Arc<LineIndex> {
+    Arc::new(LineIndex::new(&text_of(db, file)))
+}
+
+/// A project file read on its own.
+#[salsa::tracked(returns(clone))]
+pub(crate) fn project_toml(
+    db: &dyn salsa::Database,
+    file: SourceFile,
+) -> Arc<Result<Config, ConfigError>> {
+    Arc::new(Config::from_project_toml(
+        &text_of(db, file),
+        Some(file.path(db)),
+    ))
+}
+
+/// A problem with the configuration of a program.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct ConfigProblem {
+    /// What is wrong.
+    pub(crate) message: String,
+    /// The project file and range, when the problem is in it.
+    pub(crate) at: Option<(SourceFile, (u32, u32))>,
+}
+
+/// The configuration in force for a file: its project file with the
+/// settings applied.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct ProjectConfig {
+    /// The configuration.
+    pub(crate) config: Config,
+    /// The project file, if any.
+    pub(crate) project: Option<SourceFile>,
+    /// Problems with the project file or the settings.
+    pub(crate) problems: Vec<ConfigProblem>,
+}
+
+/// A number as a [`Decimal`], via its shortest round-tripping text.
+fn decimal(value: f64) -> Option<Decimal> {
+    if value.is_finite() {
+        Decimal::parse(&format!("{value:?}"))
+    } else {
+        None
+    }
+}
+
+/// The configuration of `file`: the nearest existing `mimic.toml`, then the
+/// settings.
+#[salsa::tracked(returns(clone))]
+pub(crate) fn project_config(db: &dyn salsa::Database, file: SourceFile) -> Arc<ProjectConfig> {
+    let mut result = ProjectConfig::default();
+    let links = file.links(db);
+    if let Some(&toml) = links.configs.iter().find(|c| c.text(db).is_some()) {
+        result.project = Some(toml);
+        match &*project_toml(db, toml) {
+            Ok(config) => result.config = config.clone(),
+            Err(error) => result.problems.push(ConfigProblem {
+                message: format!(
+                    "the project file `{}` is invalid: {}",
+                    toml.path(db).display(),
+                    error.message
+                ),
+                at: Some((
+                    toml,
+                    error.range.map_or((0, 0), |(a, b)| (a as u32, b as u32)),
+                )),
+            }),
+        }
+    }
+    let settings = Workspace::get(db).settings(db).clone();
+    let mut problem = |message: String| {
+        result.problems.push(ConfigProblem { message, at: None });
+    };
+    if let Some(profile) = &settings.profile
+        && let Err(error) = result.config.select_profile(profile)
+    {
+        problem(format!("the `profile` setting: {}", error.message));
+    }
+    if let Some(rate) = settings.rate {
+        match decimal(rate) {
+            Some(d) if rate > 0.0 => result.config.rate = Some(d),
+            _ => problem(format!(
+                "the `rate` setting must be a positive number, not {rate}"
+            )),
+        }
+    }
+    for (name, value) in &settings.defines {
+        match decimal(*value) {
+            Some(d) => {
+                result.config.constants.insert(name.as_str().into(), d);
+            }
+            None => problem(format!("the define `{name}` is not a finite number")),
+        }
+    }
+    Arc::new(result)
+}
+
+/// A definition, without syntax nodes (they cannot be shared across threads).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Def {
+    /// Its name.
+    pub(crate) name: Name,
+    /// Byte range of the name.
+    pub(crate) name_range: (u32, u32),
+    /// Byte range of the whole definition.
+    pub(crate) range: (u32, u32),
+    /// A macro (with the range of its group) or an expression.
+    pub(crate) kind: DefInfo,
+    /// Whether an earlier definition has the same name.
+    pub(crate) duplicate: bool,
+}
+
+/// What a definition defines.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum DefInfo {
+    /// `def NAME { }`.
+    Macro {
+        /// Byte range of its group.
+        group: Option<(u32, u32)>,
+    },
+    /// `defxpr NAME "file"`.
+    Expression {
+        /// The file name as written.
+        path: Option<String>,
+        /// The levels read from it.
+        levels: Vec<Level>,
+    },
+}
+
+/// Everything known about one program.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct ProgramAnalysis {
+    /// Syntax and semantic diagnostics.
+    pub(crate) diagnostics: Vec<Diagnostic>,
+    /// The resolved program.
+    pub(crate) program: Option<ResolvedProgram>,
+    /// The definitions in source order.
+    pub(crate) defs: Vec<Def>,
+    /// The first definition of each name.
+    pub(crate) by_name: HashMap<Name, usize>,
+    /// Every use of a definition.
+    pub(crate) uses: Vec<Use>,
+    /// The expression files read.
+    pub(crate) expression_files: Vec<(String, ExpressionFile)>,
+    /// The configuration used.
+    pub(crate) config: Arc<ProjectConfig>,
+}
+
+impl ProgramAnalysis {
+    /// Whether any diagnostic is an error.
+    pub(crate) fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(Diagnostic::is_error)
+    }
+
+    /// The definition called `name`.
+    pub(crate) fn def(&self, name: &str) -> Option<(usize, &Def)> {
+        self.by_name.get(name).map(|&i| (i, &self.defs[i]))
+    }
+}
+
+/// Reads expression files through the database.
+struct DbLoader<'a> {
+    db: &'a dyn salsa::Database,
+    links: &'a Links,
+}
+
+impl ExpressionLoader for DbLoader<'_> {
+    fn load(&self, path: &str) -> Result<Arc<str>, String> {
+        let Some(&file) = self.links.xprs.get(path) else {
+            return Err(format!("`{path}` is not known to the editor"));
+        };
+        file.text(self.db).ok_or_else(|| {
+            format!(
+                "no such file `{}` (or it is not UTF-8 text)",
+                file.path(self.db).display()
+            )
+        })
+    }
+}
+
+/// Analyses a program (empty for other files).
+#[salsa::tracked(returns(clone))]
+pub(crate) fn analysis(db: &dyn salsa::Database, file: SourceFile) -> Arc<ProgramAnalysis> {
+    let config = project_config(db, file);
+    if file_kind(file.path(db)) != FileKind::Program {
+        return Arc::new(ProgramAnalysis {
+            config,
+            ..ProgramAnalysis::default()
+        });
+    }
+    let text = text_of(db, file);
+    let parse = parse(db, file);
+    let links = file.links(db);
+    let loader = DbLoader { db, links: &links };
+    let analysis = mimic_analysis::analyze(&text, &parse, &config.config, &loader);
+    let defs = analysis
+        .definitions
+        .list
+        .iter()
+        .map(|d| Def {
+            name: d.name.clone(),
+            name_range: d.name_range,
+            range: d.range,
+            kind: match &d.kind {
+                DefKind::Macro { group } => DefInfo::Macro {
+                    group: group.as_ref().map(|g| node_range(g.syntax())),
+                },
+                DefKind::Expression { path, levels, .. } => DefInfo::Expression {
+                    path: path.clone(),
+                    levels: levels.clone(),
+                },
+            },
+            duplicate: d.duplicate,
+        })
+        .collect();
+    Arc::new(ProgramAnalysis {
+        diagnostics: analysis.diagnostics,
+        program: analysis.program,
+        defs,
+        by_name: analysis.definitions.by_name.clone(),
+        uses: analysis.uses,
+        expression_files: analysis.expression_files,
+        config,
+    })
+}
+
+/// An expression file read on its own, with the profile of its folder.
+#[salsa::tracked(returns(clone))]
+pub(crate) fn expression_file(db: &dyn salsa::Database, file: SourceFile) -> Arc<ExpressionFile> {
+    let config = project_config(db, file);
+    Arc::new(parse_expression_file(&text_of(db, file), &|name| {
+        config.config.is_parameter(name)
+    }))
+}

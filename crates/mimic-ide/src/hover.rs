@@ -1,0 +1,503 @@
+//! Hover: what the group, action, name or parameter under the cursor is,
+//! with its resolved times.
+
+use std::fmt::Write as _;
+
+use mimic_analysis::{Curve, EntryKind, ResolvedProgram, TimelineEntry};
+use mimic_syntax::SyntaxKind::*;
+use mimic_syntax::ast::{self, AstNode};
+use mimic_syntax::{SyntaxNode, SyntaxToken};
+
+use crate::Hover;
+use crate::db::{
+    DefInfo, FileKind, ProgramAnalysis, SourceFile, analysis, file_kind, parse, text_of,
+};
+use crate::index::TimelineIndex;
+use crate::param_docs;
+use crate::util::{
+    node_entries, node_range, secs, span, span_with_duration, token_at, token_range,
+};
+
+/// At most this many expansions are listed.
+const MAX_EXPANSIONS: usize = 5;
+
+/// What hovers need.
+struct Ctx<'a> {
+    db: &'a dyn salsa::Database,
+    file: SourceFile,
+    analysis: &'a ProgramAnalysis,
+    text: &'a str,
+    root: SyntaxNode,
+    index: &'a TimelineIndex,
+}
+
+/// The hover at `offset`.
+pub(crate) fn hover(db: &dyn salsa::Database, file: SourceFile, offset: u32) -> Option<Hover> {
+    if file_kind(file.path(db)) != FileKind::Program {
+        return None;
+    }
+    let root = parse(db, file).syntax_node();
+    let token = token_at(&root, offset)?;
+    let analysis = analysis(db, file);
+    let text = text_of(db, file);
+    let index = crate::index::timeline_index(db, file);
+    let ctx = Ctx {
+        index: &index,
+        db,
+        file,
+        analysis: &analysis,
+        text: &text,
+        root,
+    };
+    let parent = token.parent()?;
+    match (token.kind(), parent.kind()) {
+        (IDENT, PARAM) => return param_hover(&ctx, &token, &parent),
+        (STRING, XPR_DEF) => return file_hover(&ctx, &token),
+        (IDENT, MACRO_DEF | XPR_DEF) => return def_hover(&ctx, &parent, token_range(&token)),
+        (IDENT, NAMED_ACTION) if ctx.analysis.def(token.text()).is_some() => {
+            return use_hover(&ctx, &token, &parent);
+        }
+        (MAIN_KW, _) => return main_hover(&ctx, &parent),
+        _ => {}
+    }
+    for node in token.parent_ancestors() {
+        match node.kind() {
+            NAMED_ACTION | KEYFRAME_ACTION | GROUP_ACTION | SEQUENCE | PARALLEL => {
+                return node_hover(&ctx, &node);
+            }
+            MAIN => return main_hover(&ctx, &node),
+            MACRO_DEF | XPR_DEF => return def_hover(&ctx, &node, node_range(&node)),
+            _ => {}
+        }
+    }
+    None
+}
+
+/// A number as written by Rust's shortest form (`0.2`, `1`).
+fn num(v: f64) -> String {
+    format!("{v}")
+}
+
+/// `**fade** `jaw``.
+fn entry_label(entry: &TimelineEntry, name: Option<&str>) -> String {
+    let kind = entry.kind.as_str();
+    match (&entry.parameter, name) {
+        (Some(p), _) => format!("**{kind}** `{p}`"),
+        (None, Some(n)) => format!("**{kind}** `{n}`"),
+        (None, None) => format!("**{kind}**"),
+    }
+}
+
+/// The list of expansions of a text that is expanded several times.
+fn expansions(out: &mut String, entries: &[&TimelineEntry]) {
+    if entries.len() < 2 {
+        return;
+    }
+    let _ = write!(out, "\n\nexpanded {} times:", entries.len());
+    for e in entries.iter().take(MAX_EXPANSIONS) {
+        let _ = write!(out, "\n- {}", span_with_duration(e.start, e.end));
+    }
+    if entries.len() > MAX_EXPANSIONS {
+        let _ = write!(out, "\n- … and {} more", entries.len() - MAX_EXPANSIONS);
+    }
+}
+
+/// The hover of an action or group node.
+fn node_hover(ctx: &Ctx<'_>, node: &SyntaxNode) -> Option<Hover> {
+    let range = crate::util::entry_range(node);
+    let name = ast::Action::cast(node.clone())
+        .and_then(|a| a.name())
+        .map(|t| t.text().to_string());
+    let Some(program) = &ctx.analysis.program else {
+        return Some(untimed(range));
+    };
+    let entries = node_entries(program, ctx.index, node);
+    let Some(&(first_index, first)) = entries.first() else {
+        return Some(untimed(range));
+    };
+    let list: Vec<&TimelineEntry> = entries.iter().map(|(_, e)| *e).collect();
+    let mut out = format!(
+        "{} · {}",
+        entry_label(first, name.as_deref()),
+        span_with_duration(first.start, first.end)
+    );
+    match first.kind {
+        EntryKind::Fade | EntryKind::Oscillation | EntryKind::Keyframes => {
+            atomic_details(&mut out, program, first, node);
+        }
+        EntryKind::Expression => {
+            expression_details(&mut out, program, first_index);
+        }
+        _ => {}
+    }
+    expansions(&mut out, &list);
+    Some(Hover {
+        range,
+        markdown: out,
+    })
+}
+
+/// The hover of an action the timeline does not hold.
+fn untimed(range: (u32, u32)) -> Hover {
+    Hover {
+        range,
+        markdown: "not in the timeline: it has errors, or it is in a definition that is never used"
+            .to_string(),
+    }
+}
+
+/// Shape, blend, profile range, curve and connect of an atomic action.
+fn atomic_details(
+    out: &mut String,
+    program: &ResolvedProgram,
+    entry: &TimelineEntry,
+    node: &SyntaxNode,
+) {
+    let Some(index) = entry.action else {
+        return;
+    };
+    let action = &program.actions[index];
+    let info = program
+        .parameters
+        .get(&action.parameter)
+        .copied()
+        .unwrap_or_default();
+    let range = match (info.min, info.max) {
+        (None, None) => "no range".to_string(),
+        (min, max) => format!(
+            "range {} … {}",
+            min.map_or("−∞".to_string(), num),
+            max.map_or("+∞".to_string(), num)
+        ),
+    };
+    let _ = write!(
+        out,
+        "\n\nshape `{}` · blend `{}` · `{}`: {range}, rest {}",
+        action.shape.keyword(),
+        action.blend.keyword(),
+        action.parameter,
+        num(info.rest)
+    );
+    match &action.curve {
+        Curve::Fade {
+            from,
+            value,
+            to,
+            fade_in,
+            hold,
+            fade_out,
+            connect,
+            next,
+        } => {
+            let _ = write!(
+                out,
+                "\n\nfade in {} · hold {} · fade out {} · level {} → {} → {}",
+                secs(*fade_in),
+                secs(*hold),
+                secs(*fade_out),
+                num(*from),
+                num(*value),
+                num(*to)
+            );
+            if program
+                .actions
+                .iter()
+                .any(|a| matches!(a.curve, Curve::Fade { next: Some(n), .. } if n == index))
+            {
+                out.push_str("\n\nconnect target (flat fade-in)");
+            }
+            match (connect, next) {
+                (true, Some(n)) => {
+                    let target = &program.timeline[program.actions[*n].entry];
+                    let _ = write!(
+                        out,
+                        "\n\nconnect → line {}, fades out to {}",
+                        target.line_start,
+                        num(*to)
+                    );
+                }
+                (true, None) => {
+                    let _ = write!(
+                        out,
+                        "\n\nconnect: no next action, fades out to rest {}",
+                        num(*to)
+                    );
+                }
+                _ => {}
+            }
+        }
+        Curve::Oscillation {
+            min,
+            max,
+            frequency,
+        } => {
+            let f = frequency.to_f64();
+            let _ = write!(
+                out,
+                "\n\nbetween {} and {} · {} Hz (period {} s)",
+                num(*min),
+                num(*max),
+                num(f),
+                num(1.0 / f)
+            );
+            let elastic = !mimic_analysis::params::names_in(
+                node.children().find_map(ast::ParamList::cast).as_ref(),
+            )
+            .contains(&mimic_analysis::params::ParamName::Duration);
+            if elastic {
+                out.push_str(" · elastic: spans to the end of its parallel");
+            }
+        }
+        Curve::Keyframes { times, values } => {
+            let _ = write!(out, "\n\n{} keyframes", times.len().min(values.len()));
+            if let Some((act, end)) = action.active {
+                let _ = write!(out, " · active {}", span(act, end));
+            }
+        }
+    }
+}
+
+/// The fades of an expression use (they follow its entry).
+fn expression_details(out: &mut String, program: &ResolvedProgram, index: usize) {
+    let fades: Vec<&TimelineEntry> = program.timeline[index + 1..]
+        .iter()
+        .take_while(|e| e.kind == EntryKind::Fade && e.range == program.timeline[index].range)
+        .collect();
+    if fades.is_empty() {
+        out.push_str("\n\nthe expression sets no parameter");
+        return;
+    }
+    out.push_str("\n\n| parameter | level |\n| --- | --- |");
+    for entry in fades {
+        let level = entry
+            .action
+            .and_then(|i| match &program.actions[i].curve {
+                Curve::Fade { value, .. } => Some(*value),
+                _ => None,
+            })
+            .unwrap_or_default();
+        let _ = write!(
+            out,
+            "\n| `{}` | {} |",
+            entry.parameter.as_deref().unwrap_or(""),
+            num(level)
+        );
+    }
+}
+
+/// The text of a definition (up to 8 lines).
+fn def_text(text: &str, range: (u32, u32)) -> String {
+    let body = text.get(range.0 as usize..range.1 as usize).unwrap_or("");
+    let lines: Vec<&str> = body.lines().collect();
+    let mut shown = lines.iter().take(8).copied().collect::<Vec<_>>().join("\n");
+    if lines.len() > 8 {
+        shown.push_str("\n…");
+    }
+    format!("```mimic\n{shown}\n```")
+}
+
+/// The timeline entries of the expansions of definition `id`.
+fn def_expansions<'a>(
+    ctx: &Ctx<'a>,
+    program: &'a ResolvedProgram,
+    id: usize,
+) -> Vec<&'a TimelineEntry> {
+    let def = &ctx.analysis.defs[id];
+    match &def.kind {
+        DefInfo::Macro { group: Some(group) } => ctx
+            .index
+            .at(program, *group, &[EntryKind::Sequence, EntryKind::Parallel])
+            .map(|(_, e)| e)
+            .collect(),
+        DefInfo::Macro { group: None } => Vec::new(),
+        DefInfo::Expression { .. } => {
+            let mut out = Vec::new();
+            for u in ctx.analysis.uses.iter().filter(|u| u.def == id) {
+                let action = token_at(&ctx.root, u.range.0).and_then(|t| t.parent());
+                if let Some(action) = action {
+                    out.extend(
+                        ctx.index
+                            .at(program, node_range(&action), &[EntryKind::Expression])
+                            .map(|(_, e)| e),
+                    );
+                }
+            }
+            out.sort_by_key(|e| (e.start, e.end));
+            out
+        }
+    }
+}
+
+/// The hover of a definition (its name, or its text outside any action).
+fn def_hover(ctx: &Ctx<'_>, node: &SyntaxNode, range: (u32, u32)) -> Option<Hover> {
+    let def_range = node_range(node);
+    let id = ctx
+        .analysis
+        .defs
+        .iter()
+        .position(|d| d.range == def_range)?;
+    let def = &ctx.analysis.defs[id];
+    let uses = ctx.analysis.uses.iter().filter(|u| u.def == id).count();
+    let kind = match def.kind {
+        DefInfo::Macro { .. } => "macro",
+        DefInfo::Expression { .. } => "expression",
+    };
+    let mut out = format!("**{kind}** `{}`", def.name);
+    let entries = ctx
+        .analysis
+        .program
+        .as_ref()
+        .map(|p| def_expansions(ctx, p, id))
+        .unwrap_or_default();
+    if let Some(first) = entries.first() {
+        let _ = write!(out, " · {}", secs(first.end.saturating_sub(first.start)));
+    }
+    let _ = write!(
+        out,
+        " · {}",
+        match uses {
+            0 => "never used".to_string(),
+            1 => "used once".to_string(),
+            n => format!("used {n} times"),
+        }
+    );
+    if let DefInfo::Expression { levels, .. } = &def.kind {
+        levels_table(
+            &mut out,
+            levels.iter().map(|l| (l.parameter.as_str(), l.level)),
+        );
+    }
+    if entries.len() == 1 {
+        let _ = write!(
+            out,
+            "\n\nexpanded at {}",
+            span(entries[0].start, entries[0].end)
+        );
+    }
+    expansions(&mut out, &entries);
+    Some(Hover {
+        range,
+        markdown: out,
+    })
+}
+
+/// A table of expression levels.
+fn levels_table<'a>(out: &mut String, levels: impl Iterator<Item = (&'a str, f64)>) {
+    let mut any = false;
+    for (parameter, level) in levels {
+        if !any {
+            out.push_str("\n\n| parameter | level |\n| --- | --- |");
+            any = true;
+        }
+        let _ = write!(out, "\n| `{parameter}` | {} |", num(level));
+    }
+    if !any {
+        out.push_str("\n\nno levels");
+    }
+}
+
+/// The hover of a macro or expression use.
+fn use_hover(ctx: &Ctx<'_>, name: &SyntaxToken, action: &SyntaxNode) -> Option<Hover> {
+    let (id, def) = ctx.analysis.def(name.text())?;
+    let mut hover = node_hover(ctx, action)?;
+    hover.range = token_range(name);
+    let _ = write!(hover.markdown, "\n\n{}", def_text(ctx.text, def.range));
+    if let DefInfo::Expression { levels, .. } = &def.kind
+        && ctx.analysis.program.is_none()
+    {
+        levels_table(
+            &mut hover.markdown,
+            levels.iter().map(|l| (l.parameter.as_str(), l.level)),
+        );
+    }
+    let _ = id;
+    Some(hover)
+}
+
+/// The hover of a parameter name or a constant inside `< >`.
+fn param_hover(ctx: &Ctx<'_>, token: &SyntaxToken, param: &SyntaxNode) -> Option<Hover> {
+    let param = ast::Param::cast(param.clone())?;
+    let range = token_range(token);
+    if param.name().as_ref() == Some(token) {
+        let markdown = match param_docs::doc(token.text()) {
+            Some(doc) => param_docs::markdown(doc),
+            None => format!("`{}` is not a parameter name", token.text()),
+        };
+        return Some(Hover { range, markdown });
+    }
+    let name = token.text();
+    let markdown = match ctx.analysis.config.config.constants.get(name) {
+        Some(value) => format!(
+            "**constant** `{name}` = {}\n\nfrom the project file or the `defines` setting",
+            num(value.to_f64())
+        ),
+        None => format!(
+            "**constant** `{name}` is not defined\n\nadd it under `[constants]` in mimic.toml"
+        ),
+    };
+    Some(Hover { range, markdown })
+}
+
+/// The hover of a `defxpr` file name: the resolved path and the levels.
+fn file_hover(ctx: &Ctx<'_>, token: &SyntaxToken) -> Option<Hover> {
+    let written = ast::unescape_string(token.text());
+    let links = ctx.file.links(ctx.db);
+    let mut out = match links.xprs.get(&written) {
+        Some(target) => format!("`{}`", target.path(ctx.db).display()),
+        None => format!("`{written}`"),
+    };
+    match ctx
+        .analysis
+        .expression_files
+        .iter()
+        .find(|(p, _)| *p == written)
+    {
+        Some((_, file)) => {
+            levels_table(
+                &mut out,
+                file.levels.iter().map(|l| (l.parameter.as_str(), l.level)),
+            );
+            if !file.diagnostics.is_empty() {
+                let _ = write!(out, "\n\n{} problem(s) in the file", file.diagnostics.len());
+            }
+        }
+        None => out.push_str("\n\nthe file cannot be read"),
+    }
+    Some(Hover {
+        range: token_range(token),
+        markdown: out,
+    })
+}
+
+/// The hover of `main`: the program's length.
+fn main_hover(ctx: &Ctx<'_>, main: &SyntaxNode) -> Option<Hover> {
+    let range = ast::Main::cast(main.clone())
+        .and_then(|m| m.main_kw())
+        .map_or_else(|| node_range(main), |t| token_range(&t));
+    let markdown = match &ctx.analysis.program {
+        Some(program) => {
+            let mut out = format!("**main** · T = {}", secs(program.duration));
+            if let Some(group) = program.timeline.first() {
+                let _ = write!(
+                    out,
+                    "\n\n{} · {}",
+                    group.kind.as_str(),
+                    span_with_duration(group.start, group.end)
+                );
+            }
+            let _ = write!(
+                out,
+                "\n\n{} atomic actions on {} parameters",
+                program.actions.len(),
+                program.parameters.len()
+            );
+            out
+        }
+        None => "**main** · the program cannot be timed".to_string(),
+    };
+    Some(Hover { range, markdown })
+}
+
+#[cfg(test)]
+#[path = "hover_tests.rs"]
+mod tests;

@@ -1,0 +1,255 @@
+//! Hover fixtures.
+
+use expect_test::{Expect, expect};
+
+use crate::fixture::Fixture;
+
+fn check(spec: &str, expected: Expect) {
+    let f = Fixture::new(spec);
+    let hover = f.snap().hover(f.file, f.offset()).unwrap();
+    let actual = match hover {
+        Some(h) => {
+            let text: String = f.text[h.range.0 as usize..h.range.1 as usize]
+                .chars()
+                .take(30)
+                .collect();
+            format!("{:?} {text:?}\n{}", h.range, h.markdown)
+        }
+        None => "no hover".to_string(),
+    };
+    expected.assert_eq(&actual);
+}
+
+const TABLE2: &str = include_str!("../../../examples/paper-table2.mimic");
+
+fn table2_at(needle: &str, shift: usize) -> String {
+    let at = TABLE2.find(needle).unwrap() + shift;
+    format!("{}$0{}", &TABLE2[..at], &TABLE2[at..])
+}
+
+#[test]
+fn parallel_group() {
+    check(
+        &table2_at("[\n    eyelid_right <min=0.325", 0),
+        expect![[r#"
+        (9, 752) "[\n    eyelid_right <min=0.325,"
+        **parallel** · 0 s → 132 s (132 s)"#]],
+    );
+}
+
+#[test]
+fn connecting_fade() {
+    check(
+        &table2_at("jaw <in=5,hold=15,exp", 0),
+        expect![[r#"
+        (76, 124) "jaw <in=5,hold=15,exp,out=10,v"
+        **fade** `jaw` · 0 s → 30 s (30 s)
+
+        shape `exp` · blend `add` · `jaw`: no range, rest 0
+
+        fade in 5 s · hold 15 s · fade out 10 s · level 0 → 0.1 → 0.2
+
+        connect → line 6, fades out to 0.2"#]],
+    );
+}
+
+#[test]
+fn connect_target() {
+    check(
+        &table2_at("jaw <in=10,hold=10,exp,out=5", 1),
+        expect![[r#"
+        (496, 544) "jaw <in=10,hold=10,exp,out=5,v"
+        **fade** `jaw` · 97 s → 122 s (25 s)
+
+        shape `exp` · blend `add` · `jaw`: no range, rest 0
+
+        fade in 10 s · hold 10 s · fade out 5 s · level 0.1 → 0.1 → 0.05
+
+        connect target (flat fade-in)
+
+        connect → line 21, fades out to 0.05"#]],
+    );
+}
+
+#[test]
+fn elastic_oscillation() {
+    check(
+        &table2_at("eyelid_right <min=0.325", 2),
+        expect![[r#"
+        (15, 63) "eyelid_right <min=0.325,max=0."
+        **oscillation** `eyelid_right` · 0 s → 132 s (132 s)
+
+        shape `sin` · blend `add` · `eyelid_right`: no range, rest 0
+
+        between 0.325 and 0.375 · 0.2 Hz (period 5 s) · elastic: spans to the end of its parallel"#]],
+    );
+}
+
+#[test]
+fn keyframes() {
+    check(
+        &table2_at("( 0   37;", 3),
+        expect![[r#"
+        (222, 278) "eyelid_right ( 0   37;\n       "
+        **keyframes** `eyelid_right` · 35 s → 72 s (37 s)
+
+        shape `linear` · blend `add` · `eyelid_right`: no range, rest 0
+
+        2 keyframes · active 35 s → 72 s"#]],
+    );
+}
+
+#[test]
+fn parameter_name() {
+    check(
+        "main { jaw <in=1, ho$0ld=2, value=0.5>; }",
+        expect![[r#"
+        (18, 22) "hold"
+        **hold** (parameter)
+
+        Hold duration: the time `value` is kept after the fade-in.
+
+        `hold=d` with d ≥ 0 seconds (default 0).
+
+        Allowed on fades and expression uses."#]],
+    );
+}
+
+#[test]
+fn constant() {
+    check(
+        "//- /mimic.toml\n[constants]\nblink = 0.15\n//- /main.mimic\nmain { jaw <in=1, value=bl$0ink>; }",
+        expect![[r#"
+            (24, 29) "blink"
+            **constant** `blink` = 0.15
+
+            from the project file or the `defines` setting"#]],
+    );
+}
+
+#[test]
+fn macro_use_and_expansions() {
+    check(
+        "def blink { eyelid <in=0.1, out=0.1, value=1>; }\nmain { bl$0ink; jaw <in=1, value=1>; blink; }",
+        expect![[r#"
+            (56, 61) "blink"
+            **macro** `blink` · 0 s → 0.2 s (0.2 s)
+
+            ```mimic
+            def blink { eyelid <in=0.1, out=0.1, value=1>; }
+            ```"#]],
+    );
+}
+
+#[test]
+fn action_inside_macro_lists_expansions() {
+    check(
+        "def blink { eye$0lid <in=0.1, out=0.1, value=1>; }\nmain { blink; jaw <in=1, value=1>; blink; }",
+        expect![[r#"
+            (12, 46) "eyelid <in=0.1, out=0.1, value"
+            **fade** `eyelid` · 0 s → 0.2 s (0.2 s)
+
+            shape `linear` · blend `add` · `eyelid`: no range, rest 0
+
+            fade in 0.1 s · hold 0 s · fade out 0.1 s · level 0 → 1 → 0
+
+            expanded 2 times:
+            - 0 s → 0.2 s (0.2 s)
+            - 1.2 s → 1.4 s (0.2 s)"#]],
+    );
+}
+
+#[test]
+fn macro_definition() {
+    check(
+        "def bl$0ink { eyelid <in=0.1, out=0.1, value=1>; }\nmain { blink; jaw <in=1, value=1>; blink; }",
+        expect![[r#"
+            (4, 9) "blink"
+            **macro** `blink` · 0.2 s · used 2 times
+
+            expanded 2 times:
+            - 0 s → 0.2 s (0.2 s)
+            - 1.2 s → 1.4 s (0.2 s)"#]],
+    );
+}
+
+#[test]
+fn expression_use_and_file() {
+    let spec = "//- /smile.xpr\nmouth 0.8\ncheek 0.4\n//- /main.mimic\ndefxpr smile \"smi$0le.xpr\"\nmain { smile <in=1, hold=2, out=1, value=0.5>; }";
+    check(
+        spec,
+        expect![[r#"
+        (13, 24) "\"smile.xpr\""
+        `/mimic-fixture/smile.xpr`
+
+        | parameter | level |
+        | --- | --- |
+        | `mouth` | 0.8 |
+        | `cheek` | 0.4 |"#]],
+    );
+    check(
+        &spec
+            .replace("smi$0le.xpr", "smile.xpr")
+            .replace("{ smile", "{ sm$0ile"),
+        expect![[r#"
+        (32, 37) "smile"
+        **expression** `smile` · 0 s → 4 s (4 s)
+
+        | parameter | level |
+        | --- | --- |
+        | `mouth` | 0.4 |
+        | `cheek` | 0.2 |
+
+        ```mimic
+        defxpr smile "smile.xpr"
+        ```"#]],
+    );
+}
+
+#[test]
+fn main_keyword() {
+    check(
+        &table2_at("main", 1),
+        expect![[r#"
+        (0, 4) "main"
+        **main** · T = 262 s
+
+        sequence · 0 s → 262 s (262 s)
+
+        19 atomic actions on 2 parameters"#]],
+    );
+}
+
+#[test]
+fn whitespace_in_sequence_hovers_the_sequence() {
+    check(
+        "main {\n  jaw <in=1, value=1>;\n $0 jaw <in=2, value=1>;\n}",
+        expect![[r#"
+        (5, 54) "{\n  jaw <in=1, value=1>;\n  jaw"
+        **sequence** · 0 s → 3 s (3 s)"#]],
+    );
+}
+
+#[test]
+fn broken_program_does_not_panic() {
+    check(
+        "main { jaw <in=1, value=$0",
+        expect![[r#"
+        (7, 24) "jaw <in=1, value="
+        not in the timeline: it has errors, or it is in a definition that is never used"#]],
+    );
+}
+
+#[test]
+fn profile_range_and_rest() {
+    check(
+        "//- /mimic.toml\nprofile = \"arkit\"\n[parameters.jawOpen]\nrest = 0.1\n//- /main.mimic\nmain { jaw$0Open <in=1, value=0.5, sin, overwrite>; }",
+        expect![[r#"
+            (7, 49) "jawOpen <in=1, value=0.5, sin,"
+            **fade** `jawOpen` · 0 s → 1 s (1 s)
+
+            shape `sin` · blend `overwrite` · `jawOpen`: range 0 … 1, rest 0.1
+
+            fade in 1 s · hold 0 s · fade out 0 s · level 0.1 → 0.5 → 0.1"#]],
+    );
+}

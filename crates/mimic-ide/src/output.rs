@@ -1,0 +1,157 @@
+//! The outputs of a program: tracks, timeline, plot (for editor commands).
+
+use mimic_analysis::{Code, Diagnostic, ResolvedProgram};
+use mimic_tracks::output::{Format, write_timeline_json, write_timeline_text, write_tracks};
+use mimic_tracks::report::error_diagnostic;
+use mimic_tracks::{Options, Tracks};
+
+use crate::IdeDiagnostic;
+use crate::db::{SourceFile, analysis};
+use crate::diagnostics::convert;
+
+/// The resolved program of a file without errors, or its errors.
+fn program(
+    db: &dyn salsa::Database,
+    file: SourceFile,
+) -> Result<(ResolvedProgram, Options), Vec<IdeDiagnostic>> {
+    let all = crate::diagnostics::diagnostics(db, file);
+    let errors: Vec<IdeDiagnostic> = all
+        .iter()
+        .filter(|d| d.severity == crate::Severity::Error)
+        .cloned()
+        .collect();
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    let analysis = analysis(db, file);
+    match &analysis.program {
+        Some(program) => Ok((
+            program.clone(),
+            Options::from_config(&analysis.config.config),
+        )),
+        None => Err(vec![convert(
+            db,
+            file,
+            &Diagnostic::error(
+                Code::EmptyProgram,
+                (0, 0),
+                "this file has no program to compile",
+            ),
+        )]),
+    }
+}
+
+/// The tracks of a program.
+fn tracks(
+    db: &dyn salsa::Database,
+    file: SourceFile,
+) -> Result<(ResolvedProgram, Tracks), Vec<IdeDiagnostic>> {
+    let (program, options) = program(db, file)?;
+    match mimic_tracks::compile(&program, &options) {
+        Ok(tracks) => Ok((program, tracks)),
+        Err(error) => Err(vec![convert(db, file, &error_diagnostic(&program, &error))]),
+    }
+}
+
+/// Bytes written by an output function, as text.
+fn written(
+    write: impl FnOnce(&mut Vec<u8>) -> std::io::Result<()>,
+) -> Result<String, Vec<IdeDiagnostic>> {
+    let mut out = Vec::new();
+    let result = write(&mut out);
+    match result {
+        Ok(()) => Ok(String::from_utf8_lossy(&out).into_owned()),
+        Err(error) => Err(vec![IdeDiagnostic {
+            range: (0, 0),
+            severity: crate::Severity::Error,
+            code: "E0900".to_string(),
+            message: format!("the output could not be written: {error}"),
+            help: None,
+            related: Vec::new(),
+            unnecessary: false,
+        }]),
+    }
+}
+
+/// `mimic compile --format FORMAT`.
+pub(crate) fn compile(
+    db: &dyn salsa::Database,
+    file: SourceFile,
+    format: Format,
+) -> Result<String, Vec<IdeDiagnostic>> {
+    let (_, tracks) = tracks(db, file)?;
+    written(|out| write_tracks(&tracks, format, out))
+}
+
+/// `mimic timeline`, as JSON or as indented text.
+pub(crate) fn timeline(
+    db: &dyn salsa::Database,
+    file: SourceFile,
+    json: bool,
+) -> Result<String, Vec<IdeDiagnostic>> {
+    let (program, _) = program(db, file)?;
+    written(|out| {
+        if json {
+            write_timeline_json(&program, out)
+        } else {
+            write_timeline_text(&program, out)
+        }
+    })
+}
+
+/// A plot of the tracks as SVG (`mimic plot`).
+pub(crate) fn plot_svg(
+    db: &dyn salsa::Database,
+    file: SourceFile,
+) -> Result<String, Vec<IdeDiagnostic>> {
+    let (program, tracks) = tracks(db, file)?;
+    mimic_tracks::plot::render_svg(&program, &tracks, false).map_err(|why| {
+        vec![IdeDiagnostic {
+            range: (0, 0),
+            severity: crate::Severity::Error,
+            code: "E0900".to_string(),
+            message: format!("the plot could not be drawn: {why}"),
+            help: None,
+            related: Vec::new(),
+            unnecessary: false,
+        }]
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use mimic_tracks::output::Format;
+
+    use crate::fixture::Fixture;
+
+    #[test]
+    fn outputs_of_a_valid_program() {
+        let f = Fixture::new(include_str!("../../../examples/paper-table2.mimic"));
+        let snap = f.snap();
+        let json = snap.compile(f.file, Format::Json).unwrap().unwrap();
+        assert!(
+            json.starts_with(
+                "{\"duration\": 262.0, \"rate\": 60, \"tracks\": {\"eyelid_right\": [["
+            )
+        );
+        let csv = snap.compile(f.file, Format::Csv).unwrap().unwrap();
+        assert!(csv.starts_with("parameter,time,value\n"));
+        let timeline = snap.timeline(f.file, true).unwrap().unwrap();
+        assert!(timeline.contains(
+            "\"kind\": \"oscillation\", \"parameter\": \"eyelid_right\", \"line_start\": 3"
+        ));
+        let text = snap.timeline(f.file, false).unwrap().unwrap();
+        assert!(text.starts_with("program: 0 s → 262 s"), "{text}");
+        let svg = snap.plot_svg(f.file).unwrap().unwrap();
+        assert!(svg.contains("<svg"));
+    }
+
+    #[test]
+    fn errors_instead_of_output() {
+        let f = Fixture::new("main { jaw <in=1>; }");
+        let errors = f.snap().compile(f.file, Format::Json).unwrap().unwrap_err();
+        assert_eq!(errors[0].code, "E0212");
+        assert!(f.snap().timeline(f.file, true).unwrap().is_err());
+        assert!(f.snap().plot_svg(f.file).unwrap().is_err());
+    }
+}

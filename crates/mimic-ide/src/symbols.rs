@@ -1,0 +1,203 @@
+//! Document symbols: the definitions and `main`, with their nested groups
+//! and resolved times.
+
+use mimic_analysis::ResolvedProgram;
+use mimic_syntax::SyntaxKind::*;
+use mimic_syntax::SyntaxNode;
+use mimic_syntax::ast::{self, AstNode};
+
+use crate::db::{DefInfo, FileKind, ProgramAnalysis, SourceFile, analysis, file_kind, parse};
+use crate::index::TimelineIndex;
+use crate::util::{node_entries, node_range, secs, token_range};
+use crate::{DocumentSymbol, SymbolKind};
+
+/// The outline of a program.
+pub(crate) fn document_symbols(db: &dyn salsa::Database, file: SourceFile) -> Vec<DocumentSymbol> {
+    if file_kind(file.path(db)) != FileKind::Program {
+        return Vec::new();
+    }
+    let analysis = analysis(db, file);
+    let tree = parse(db, file).tree();
+    let index = crate::index::timeline_index(db, file);
+    let mut out = Vec::new();
+    for item in tree.items() {
+        match item {
+            ast::Item::MacroDef(m) => {
+                let Some(name) = m.name() else { continue };
+                let range = node_range(m.syntax());
+                let def = analysis.defs.iter().find(|d| d.range == range);
+                let detail = match (def.map(|d| &d.kind), &analysis.program) {
+                    (Some(DefInfo::Macro { group: Some(g) }), Some(p)) => p
+                        .timeline
+                        .iter()
+                        .find(|e| e.range == *g && e.kind.is_group())
+                        .map(|e| format!("macro · {}", secs(e.end.saturating_sub(e.start)))),
+                    _ => None,
+                };
+                out.push(DocumentSymbol {
+                    name: name.text().to_string(),
+                    detail: Some(detail.unwrap_or_else(|| "macro".to_string())),
+                    kind: SymbolKind::Macro,
+                    full_range: range,
+                    focus_range: token_range(&name),
+                    children: m
+                        .group()
+                        .map_or_else(Vec::new, |g| groups_in(&analysis, &index, g.syntax())),
+                });
+            }
+            ast::Item::XprDef(x) => {
+                let Some(name) = x.name() else { continue };
+                out.push(DocumentSymbol {
+                    name: name.text().to_string(),
+                    detail: x.path().map(|p| format!("expression · {p}")),
+                    kind: SymbolKind::Expression,
+                    full_range: node_range(x.syntax()),
+                    focus_range: token_range(&name),
+                    children: Vec::new(),
+                });
+            }
+            ast::Item::Main(main) => {
+                let range = node_range(main.syntax());
+                let focus = main.main_kw().map_or(range, |t| token_range(&t));
+                let detail = analysis
+                    .program
+                    .as_ref()
+                    .map(|p| format!("T = {}", secs(p.duration)));
+                out.push(DocumentSymbol {
+                    name: "main".to_string(),
+                    detail,
+                    kind: SymbolKind::Main,
+                    full_range: range,
+                    focus_range: focus,
+                    children: main
+                        .group()
+                        .map_or_else(Vec::new, |g| groups_in(&analysis, &index, g.syntax())),
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The symbols of the groups nested in `group` (not `group` itself).
+fn groups_in(
+    analysis: &ProgramAnalysis,
+    index: &TimelineIndex,
+    group: &SyntaxNode,
+) -> Vec<DocumentSymbol> {
+    let mut out = Vec::new();
+    for action in group.children().filter(|n| n.kind() == GROUP_ACTION) {
+        let Some(inner) = action
+            .children()
+            .find(|n| matches!(n.kind(), SEQUENCE | PARALLEL))
+        else {
+            continue;
+        };
+        out.push(group_symbol(
+            analysis.program.as_ref(),
+            index,
+            &action,
+            &inner,
+            groups_in(analysis, index, &inner),
+        ));
+    }
+    out
+}
+
+/// The symbol of a nested group.
+fn group_symbol(
+    program: Option<&ResolvedProgram>,
+    index: &TimelineIndex,
+    action: &SyntaxNode,
+    group: &SyntaxNode,
+    children: Vec<DocumentSymbol>,
+) -> DocumentSymbol {
+    let sequence = group.kind() == SEQUENCE;
+    let opener = group
+        .children_with_tokens()
+        .filter_map(|e| e.into_token())
+        .find(|t| matches!(t.kind(), L_BRACE | L_BRACK));
+    let full_range = node_range(action);
+    let detail = program.and_then(|p| {
+        let entries = node_entries(p, index, group);
+        let first = entries.first()?.1;
+        let mut text = crate::util::span(first.start, first.end);
+        if entries.len() > 1 {
+            text.push_str(&format!(" (×{})", entries.len()));
+        }
+        Some(text)
+    });
+    DocumentSymbol {
+        name: if sequence { "sequence" } else { "parallel" }.to_string(),
+        detail,
+        kind: if sequence {
+            SymbolKind::Sequence
+        } else {
+            SymbolKind::Parallel
+        },
+        full_range,
+        focus_range: opener.map_or(full_range, |t| token_range(&t)),
+        children,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use expect_test::{Expect, expect};
+
+    use crate::DocumentSymbol;
+    use crate::fixture::Fixture;
+
+    fn render(out: &mut String, symbols: &[DocumentSymbol], depth: usize) {
+        for s in symbols {
+            out.push_str(&format!(
+                "{}{:?} {} {} {:?} {:?}\n",
+                "  ".repeat(depth),
+                s.kind,
+                s.name,
+                s.detail.as_deref().unwrap_or("-"),
+                s.full_range,
+                s.focus_range
+            ));
+            render(out, &s.children, depth + 1);
+        }
+    }
+
+    fn check(spec: &str, expected: Expect) {
+        let f = Fixture::new(spec);
+        let mut out = String::new();
+        render(&mut out, &f.snap().document_symbols(f.file).unwrap(), 0);
+        expected.assert_eq(&out);
+    }
+
+    #[test]
+    fn table2() {
+        check(
+            include_str!("../../../examples/paper-table2.mimic"),
+            expect![[r#"
+            Main main T = 262 s (0, 1325) (0, 4)
+              Parallel parallel 0 s → 132 s (9, 752) (9, 10)
+                Sequence sequence 0 s → 132 s (68, 748) (68, 69)
+                  Parallel parallel 35 s → 72 s (212, 423) (212, 213)
+                  Parallel parallel 97 s → 132 s (486, 742) (486, 487)
+                    Sequence sequence 107 s → 132 s (553, 734) (563, 564)
+              Parallel parallel 132 s → 152 s (755, 863) (755, 756)
+              Parallel parallel 152 s → 262 s (866, 1323) (866, 867)
+                Sequence sequence 152 s → 262 s (925, 1218) (925, 926)
+        "#]],
+        );
+    }
+
+    #[test]
+    fn definitions() {
+        check(
+            "defxpr smile \"smile.xpr\"\ndef blink [ eyelid <in=0.1, value=1>; { jaw <in=1, value=1>; } ]\nmain { blink; blink; }",
+            expect![[r#"
+                Expression smile expression · smile.xpr (0, 24) (7, 12)
+                Macro blink macro · 1 s (25, 89) (29, 34)
+                  Sequence sequence 0 s → 1 s (×2) (63, 87) (63, 64)
+                Main main T = 2 s (90, 112) (90, 94)
+            "#]],
+        );
+    }
+}

@@ -1,0 +1,221 @@
+//! Small helpers shared by the features: ranges, tokens at offsets, times.
+
+use mimic_analysis::{EntryKind, ResolvedProgram, Time, TimelineEntry};
+
+use crate::index::TimelineIndex;
+use mimic_syntax::SyntaxKind::{self, *};
+use mimic_syntax::{SyntaxNode, SyntaxToken, TextSize};
+
+/// The byte range of a token.
+pub(crate) fn token_range(token: &SyntaxToken) -> (u32, u32) {
+    let r = token.text_range();
+    (r.start().into(), r.end().into())
+}
+
+/// The byte range of a node without leading and trailing trivia, as the
+/// analysis gives timeline entries (cost proportional to the trivia only).
+pub(crate) fn node_range(node: &SyntaxNode) -> (u32, u32) {
+    let full = node.text_range();
+    let mut first = node.first_token();
+    while let Some(t) = first.as_ref().filter(|t| t.kind().is_trivia()) {
+        first = t
+            .next_token()
+            .filter(|n| n.text_range().end() <= full.end());
+    }
+    let mut last = node.last_token();
+    while let Some(t) = last.as_ref().filter(|t| t.kind().is_trivia()) {
+        last = t
+            .prev_token()
+            .filter(|p| p.text_range().start() >= full.start());
+    }
+    match (first, last) {
+        (Some(f), Some(l)) if f.text_range().start() <= l.text_range().start() => {
+            (token_range(&f).0, token_range(&l).1)
+        }
+        _ => (full.start().into(), full.end().into()),
+    }
+}
+
+/// `offset` moved into `text`: at most its length, and back to the start of
+/// the character it falls in.
+pub(crate) fn clamp_offset(text: &str, offset: u32) -> u32 {
+    let mut offset = (offset as usize).min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    offset as u32
+}
+
+/// A range moved into `text` (both ends clamped, start ≤ end).
+pub(crate) fn clamp_range(text: &str, (a, b): (u32, u32)) -> (u32, u32) {
+    let a = clamp_offset(text, a);
+    let b = clamp_offset(text, b);
+    (a.min(b), a.max(b))
+}
+
+/// Seconds without a trailing `.0`, with unit: `0 s`, `2.5 s`, `-1 s`.
+pub(crate) fn secs(t: Time) -> String {
+    let text = t.to_string();
+    let text = text.strip_suffix(".0").unwrap_or(&text);
+    format!("{text} s")
+}
+
+/// `0 s → 30 s`.
+pub(crate) fn span(start: Time, end: Time) -> String {
+    format!("{} → {}", secs(start), secs(end))
+}
+
+/// `0 s → 30 s (30 s)`.
+pub(crate) fn span_with_duration(start: Time, end: Time) -> String {
+    format!("{} ({})", span(start, end), secs(end.saturating_sub(start)))
+}
+
+/// Whether a token is worth pointing at: not trivia, not punctuation.
+fn is_word(kind: SyntaxKind) -> bool {
+    matches!(kind, IDENT | NUMBER | STRING) || kind.is_keyword()
+}
+
+/// The token at `offset`: between two tokens, the word (identifier, number,
+/// string, keyword) if one touches it, else the non-trivia one.
+pub(crate) fn token_at(root: &SyntaxNode, offset: u32) -> Option<SyntaxToken> {
+    let offset = offset.min(u32::from(root.text_range().end()));
+    let at = root.token_at_offset(TextSize::from(offset));
+    let score = |t: &SyntaxToken| {
+        if is_word(t.kind()) {
+            2
+        } else if !t.kind().is_trivia() {
+            1
+        } else {
+            0
+        }
+    };
+    // Ties go to the left token: the one the cursor is after.
+    at.fold(None, |best: Option<SyntaxToken>, t| match best {
+        Some(b) if score(&b) >= score(&t) => Some(b),
+        _ => Some(t),
+    })
+}
+
+/// The last non-trivia token that ends at or before `offset`.
+pub(crate) fn token_before(root: &SyntaxNode, offset: u32) -> Option<SyntaxToken> {
+    let offset = offset.min(u32::from(root.text_range().end()));
+    let mut token = if offset == 0 {
+        return None;
+    } else {
+        root.token_at_offset(TextSize::from(offset)).left_biased()?
+    };
+    loop {
+        if !token.kind().is_trivia() && u32::from(token.text_range().end()) <= offset {
+            return Some(token);
+        }
+        token = token.prev_token()?;
+    }
+}
+
+/// Whether `name` is an IDENT of spec 1 and not a keyword.
+pub(crate) fn is_ident(name: &str) -> bool {
+    let mut chars = name.chars();
+    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// Whether `name` is a keyword.
+pub(crate) fn is_keyword(name: &str) -> bool {
+    matches!(name, "main" | "def" | "defxpr")
+}
+
+/// The range the analysis gives the timeline entry of a group node (a
+/// SEQUENCE or PARALLEL): its action's (with parameters), `main`'s (from
+/// its `<`), or its own.
+pub(crate) fn group_entry_range(group: &SyntaxNode) -> (u32, u32) {
+    let own = node_range(group);
+    match group.parent() {
+        Some(parent) if parent.kind() == GROUP_ACTION => node_range(&parent),
+        Some(parent) if parent.kind() == MAIN => {
+            let start = parent
+                .children()
+                .find(|n| n.kind() == PARAM_LIST)
+                .map_or(own.0, |list| node_range(&list).0);
+            (start, own.1)
+        }
+        _ => own,
+    }
+}
+
+/// The kinds of timeline entries an action or group node may have.
+pub(crate) fn entry_kinds(node: &SyntaxNode) -> &'static [EntryKind] {
+    match node.kind() {
+        SEQUENCE | PARALLEL => &[EntryKind::Sequence, EntryKind::Parallel],
+        GROUP_ACTION => &[EntryKind::Sequence, EntryKind::Parallel],
+        KEYFRAME_ACTION => &[EntryKind::Keyframes],
+        NAMED_ACTION => &[
+            EntryKind::Fade,
+            EntryKind::Oscillation,
+            EntryKind::Macro,
+            EntryKind::Expression,
+        ],
+        _ => &[],
+    }
+}
+
+/// The entry range of an action or group node.
+pub(crate) fn entry_range(node: &SyntaxNode) -> (u32, u32) {
+    match node.kind() {
+        SEQUENCE | PARALLEL => group_entry_range(node),
+        _ => node_range(node),
+    }
+}
+
+/// The timeline entries of an action or group node, one per expansion.
+/// Expression uses give their `expression` entries only.
+pub(crate) fn node_entries<'a>(
+    program: &'a ResolvedProgram,
+    index: &'a TimelineIndex,
+    node: &SyntaxNode,
+) -> Vec<(usize, &'a TimelineEntry)> {
+    let range = entry_range(node);
+    let kinds = entry_kinds(node);
+    let all: Vec<_> = index.at(program, range, kinds).collect();
+    if all.iter().any(|(_, e)| e.kind == EntryKind::Expression) {
+        all.into_iter()
+            .filter(|(_, e)| e.kind == EntryKind::Expression)
+            .collect()
+    } else {
+        all
+    }
+}
+
+/// Up to `max` spans of `entries`, with "+N more".
+pub(crate) fn spans_summary(entries: &[&TimelineEntry], max: usize, sep: &str) -> String {
+    let mut parts: Vec<String> = entries
+        .iter()
+        .take(max)
+        .map(|e| span(e.start, e.end))
+        .collect();
+    if entries.len() > max {
+        parts.push(format!("+{} more", entries.len() - max));
+    }
+    parts.join(sep)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn formats_seconds() {
+        assert_eq!(secs(Time::from_secs(132)), "132 s");
+        assert_eq!(secs(Time::from_nanos(2_500_000_000)), "2.5 s");
+        assert_eq!(secs(Time::from_nanos(-1_000_000_000)), "-1 s");
+        assert_eq!(
+            span_with_duration(Time::ZERO, Time::from_secs(60)),
+            "0 s → 60 s (60 s)"
+        );
+    }
+
+    #[test]
+    fn clamps_offsets_to_char_boundaries() {
+        assert_eq!(clamp_offset("aé", 2), 1);
+        assert_eq!(clamp_offset("aé", 9), 3);
+    }
+}

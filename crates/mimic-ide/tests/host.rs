@@ -1,0 +1,234 @@
+//! The host: incrementality (counted query executions), files on disk and
+//! the file watcher, settings, project files, snapshots and cancellation.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use mimic_ide::{AnalysisHost, Settings};
+
+/// A fresh folder under the target directory.
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("host-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn codes(host: &AnalysisHost, path: &Path) -> Vec<String> {
+    let file = host.file_id(path).unwrap();
+    host.snapshot()
+        .diagnostics(file)
+        .unwrap()
+        .into_iter()
+        .map(|d| format!("{} {}", d.code, d.message))
+        .collect()
+}
+
+fn executed(host: &mut AnalysisHost, query: &str) -> usize {
+    host.take_query_log()
+        .iter()
+        .filter(|q| q.starts_with(query))
+        .count()
+}
+
+#[test]
+fn an_edit_reruns_only_its_program() {
+    let dir = temp_dir("incremental");
+    std::fs::write(dir.join("smile.xpr"), "jaw 0.5\n").unwrap();
+    let mut host = AnalysisHost::new();
+    let a = dir.join("a.mimic");
+    let b = dir.join("b.mimic");
+    let c = dir.join("c.mimic");
+    let fa = host.set_file_text(&a, Arc::from("main { jaw <in=1, value=1>; }"));
+    let fb = host.set_file_text(&b, Arc::from("defxpr smile \"smile.xpr\"\nmain { smile; }"));
+    let fc = host.set_file_text(&c, Arc::from("main { brow <in=1, value=1>; }"));
+    for f in [fa, fb, fc] {
+        host.snapshot().diagnostics(f).unwrap();
+    }
+    host.set_query_logging(true);
+
+    // Editing a re-runs a's parse and analysis, nothing of b and c.
+    host.set_file_text(&a, Arc::from("main { jaw <in=2, value=1>; }"));
+    for f in [fa, fb, fc] {
+        host.snapshot().diagnostics(f).unwrap();
+    }
+    let log = host.take_query_log();
+    let count = |q: &str| log.iter().filter(|l| l.starts_with(q)).count();
+    assert_eq!(count("parse("), 1, "{log:?}");
+    assert_eq!(count("analysis("), 1, "{log:?}");
+    assert_eq!(count("diagnostics("), 1, "{log:?}");
+
+    // Editing the expression file re-runs only b, which uses it.
+    let xpr = host.set_file_text(&dir.join("smile.xpr"), Arc::from("jaw 0.7\n"));
+    for f in [fa, fb, fc] {
+        host.snapshot().diagnostics(f).unwrap();
+    }
+    host.snapshot().diagnostics(xpr).unwrap();
+    let log = host.take_query_log();
+    let analyses: Vec<&String> = log.iter().filter(|l| l.starts_with("analysis(")).collect();
+    assert_eq!(analyses.len(), 1, "b only: {log:?}");
+    assert_eq!(
+        log.iter()
+            .filter(|l| l.starts_with("expression_file("))
+            .count(),
+        1,
+        "{log:?}"
+    );
+    assert_eq!(
+        log.iter().filter(|l| l.starts_with("parse(")).count(),
+        0,
+        "{log:?}"
+    );
+
+    // Nothing changed: nothing runs.
+    for f in [fa, fb, fc] {
+        host.snapshot().diagnostics(f).unwrap();
+    }
+    assert_eq!(executed(&mut host, ""), 0);
+}
+
+#[test]
+fn expression_files_come_from_disk_and_the_watcher() {
+    let dir = temp_dir("watcher");
+    let program = dir.join("p.mimic");
+    let mut host = AnalysisHost::new();
+    host.set_file_text(
+        &program,
+        Arc::from("defxpr smile \"faces/smile.xpr\"\nmain { smile <in=1>; }"),
+    );
+    assert!(
+        codes(&host, &program)[0].starts_with("E0400"),
+        "{:?}",
+        codes(&host, &program)
+    );
+
+    std::fs::create_dir_all(dir.join("faces")).unwrap();
+    std::fs::write(dir.join("faces/smile.xpr"), "jaw 0.5\n").unwrap();
+    host.file_changed_on_disk(&dir.join("faces/smile.xpr"));
+    assert_eq!(codes(&host, &program), Vec::<String>::new());
+
+    // Open in the editor with an error, then closed: back to the disk.
+    let xpr = dir.join("faces/./smile.xpr");
+    host.set_file_text(&xpr, Arc::from("jaw\n"));
+    assert!(codes(&host, &program)[0].starts_with("E0404"));
+    assert!(codes(&host, &xpr)[0].starts_with("E0401"));
+    host.file_changed_on_disk(&xpr); // open: the editor's text wins
+    assert!(codes(&host, &program)[0].starts_with("E0404"));
+    host.close_file(&xpr);
+    assert_eq!(codes(&host, &program), Vec::<String>::new());
+    assert_eq!(
+        host.path(host.file_id(&xpr).unwrap()),
+        dir.join("faces/smile.xpr")
+    );
+}
+
+#[test]
+fn project_file_and_settings() {
+    let dir = temp_dir("project");
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    let program = dir.join("sub/p.mimic");
+    let mut host = AnalysisHost::new();
+    host.set_file_text(&program, Arc::from("main { jaw <in=1, value=k>; }"));
+    assert!(codes(&host, &program)[0].starts_with("E0107"));
+
+    // A project file appears on disk above the program.
+    std::fs::write(dir.join("mimic.toml"), "[constants]\nk = 0.5\n").unwrap();
+    host.file_changed_on_disk(&dir.join("mimic.toml"));
+    assert_eq!(codes(&host, &program), Vec::<String>::new());
+
+    // Edited in the editor: the profile makes `jaw` unknown.
+    let toml = dir.join("mimic.toml");
+    host.set_file_text(
+        &toml,
+        Arc::from("profile = \"arkit\"\n[constants]\nk = 0.5\n"),
+    );
+    assert!(
+        codes(&host, &program)[0].starts_with("E0101"),
+        "{:?}",
+        codes(&host, &program)
+    );
+    host.set_file_text(&toml, Arc::from("profile = 3\n"));
+    assert!(codes(&host, &program)[0].starts_with("E0701"));
+    assert!(codes(&host, &toml)[0].starts_with("E0701"));
+
+    // Settings override the project file.
+    host.set_file_text(&toml, Arc::from("profile = \"arkit\"\n"));
+    host.set_settings(Settings {
+        profile: Some("paper".into()),
+        defines: vec![("k".into(), 1.0)],
+        ..Settings::default()
+    });
+    assert_eq!(codes(&host, &program), Vec::<String>::new());
+    host.set_settings(Settings {
+        profile: Some("nope".into()),
+        ..Settings::default()
+    });
+    assert!(codes(&host, &program)[0].contains("unknown profile `nope`"));
+}
+
+#[test]
+fn clamping_warnings() {
+    let dir = temp_dir("clamp");
+    std::fs::write(dir.join("mimic.toml"), "[parameters.jaw]\nmax = 1\n").unwrap();
+    let program = dir.join("p.mimic");
+    let mut host = AnalysisHost::new();
+    host.set_file_text(&program, Arc::from("main [ jaw <in=1, hold=1, value=0.7>; jaw <in=1, hold=1, value=0.7>; brow <in=1, value=5>; ]"));
+    let found = codes(&host, &program);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert!(
+        found[0].starts_with("W0602 `jaw` is clamped to its maximum 1"),
+        "{found:?}"
+    );
+}
+
+#[test]
+fn snapshots_are_cancelled_by_changes() {
+    let mut host = AnalysisHost::new();
+    let path = Path::new("/mimic-host-test/p.mimic");
+    let file = host.set_file_text(path, Arc::from("main { jaw <in=1, value=1>; }"));
+    let old = host.snapshot();
+    assert!(old.diagnostics(file).is_ok());
+    // A snapshot kept alive does not block the host, and is cancelled.
+    host.set_file_text(path, Arc::from("main { jaw <in=2, value=1>; }"));
+    assert!(old.diagnostics(file).is_err());
+    assert!(old.hover(file, 8).is_err());
+    let new = host.snapshot();
+    assert_eq!(
+        new.file_text(file).unwrap().as_ref(),
+        "main { jaw <in=2, value=1>; }"
+    );
+
+    // Requests on other threads while the host changes.
+    let snapshots: Vec<_> = (0..4).map(|_| host.snapshot()).collect();
+    let threads: Vec<_> = snapshots
+        .into_iter()
+        .map(|snap| {
+            std::thread::spawn(move || {
+                let mut ok = 0;
+                for i in 0..200u32 {
+                    match snap.hover(file, i % 20) {
+                        Ok(_) => ok += 1,
+                        Err(_) => break,
+                    }
+                }
+                ok
+            })
+        })
+        .collect();
+    for i in 0..20 {
+        host.set_file_text(
+            path,
+            Arc::from(format!("main {{ jaw <in={i}, value=1>; }}")),
+        );
+    }
+    for t in threads {
+        t.join().unwrap();
+    }
+    assert!(host.snapshot().diagnostics(file).unwrap().is_empty());
+}
+
+#[test]
+fn snapshot_is_send_and_static() {
+    fn assert_send<T: Send + 'static>() {}
+    assert_send::<mimic_ide::Snapshot>();
+}
