@@ -1,0 +1,286 @@
+//! `workspace/executeCommand`: `mimic.compile`, `mimic.timeline`, `mimic.plot`.
+//!
+//! | command | arguments | result |
+//! | --- | --- | --- |
+//! | `mimic.compile` | `[{"uri", "format": "json"\|"csv"\|"text", "output"?}]` | `{"text"}` or `{"written": path}` |
+//! | `mimic.timeline` | `[{"uri", "format": "json"\|"text"}]` | `{"text"}` |
+//! | `mimic.plot` | `[{"uri"}]` | `{"svg"}` |
+//!
+//! The argument may also be the object itself or a bare URI string. A
+//! program with errors gives a `RequestFailed` error whose message lists the
+//! diagnostics (`data.diagnostics` holds them as LSP diagnostics).
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use mimic_ide::IdeDiagnostic;
+use mimic_tracks::output::Format;
+use serde_json::{Value, json};
+use tower_lsp_server::jsonrpc::{self, ErrorCode};
+use tower_lsp_server::ls_types::Uri;
+
+use crate::convert;
+use crate::world::Ctx;
+
+/// The commands the server executes.
+pub const COMMANDS: [&str; 3] = ["mimic.compile", "mimic.timeline", "mimic.plot"];
+
+/// A parsed command.
+#[derive(Debug, PartialEq)]
+pub enum Command {
+    /// Compile to tracks; write to `output` if given.
+    Compile {
+        uri: Uri,
+        format: Format,
+        output: Option<PathBuf>,
+    },
+    /// The timeline, as JSON or text.
+    Timeline { uri: Uri, json: bool },
+    /// The curves as SVG.
+    Plot { uri: Uri },
+}
+
+/// An invalid-params error.
+pub fn invalid(msg: impl Into<String>) -> jsonrpc::Error {
+    jsonrpc::Error {
+        code: ErrorCode::InvalidParams,
+        message: msg.into().into(),
+        data: None,
+    }
+}
+
+fn field<'a>(obj: &'a Value, key: &str) -> Option<&'a str> {
+    obj.get(key).and_then(Value::as_str)
+}
+
+impl Command {
+    /// Parses `command` with its `arguments`.
+    pub fn parse(command: &str, arguments: &[Value]) -> Result<Command, jsonrpc::Error> {
+        let arg = match arguments.first() {
+            Some(Value::String(s)) => json!({ "uri": s }),
+            Some(v @ Value::Object(_)) => v.clone(),
+            Some(other) => {
+                return Err(invalid(format!(
+                    "{command}: expected an object argument, got {other}"
+                )));
+            }
+            None => {
+                return Err(invalid(format!(
+                    "{command}: missing argument {{\"uri\": ...}}"
+                )));
+            }
+        };
+        let uri_text =
+            field(&arg, "uri").ok_or_else(|| invalid(format!("{command}: missing \"uri\"")))?;
+        let uri: Uri = uri_text
+            .parse()
+            .map_err(|e| invalid(format!("{command}: invalid uri {uri_text:?}: {e}")))?;
+        let format = field(&arg, "format");
+        match command {
+            "mimic.compile" => {
+                let format = match format.unwrap_or("json") {
+                    "json" => Format::Json,
+                    "csv" => Format::Csv,
+                    "text" => Format::Text,
+                    f => {
+                        return Err(invalid(format!(
+                            "mimic.compile: unknown format {f:?} (json, csv, text)"
+                        )));
+                    }
+                };
+                let output = field(&arg, "output")
+                    .filter(|s| !s.is_empty())
+                    .map(PathBuf::from);
+                Ok(Command::Compile {
+                    uri,
+                    format,
+                    output,
+                })
+            }
+            "mimic.timeline" => match format.unwrap_or("json") {
+                "json" => Ok(Command::Timeline { uri, json: true }),
+                "text" => Ok(Command::Timeline { uri, json: false }),
+                f => Err(invalid(format!(
+                    "mimic.timeline: unknown format {f:?} (json, text)"
+                ))),
+            },
+            "mimic.plot" => Ok(Command::Plot { uri }),
+            other => Err(jsonrpc::Error {
+                code: ErrorCode::MethodNotFound,
+                message: format!("unknown command {other:?}").into(),
+                data: None,
+            }),
+        }
+    }
+
+    /// The document the command works on.
+    pub fn uri(&self) -> &Uri {
+        match self {
+            Command::Compile { uri, .. }
+            | Command::Timeline { uri, .. }
+            | Command::Plot { uri } => uri,
+        }
+    }
+
+    /// The command's name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Command::Compile { .. } => "mimic.compile",
+            Command::Timeline { .. } => "mimic.timeline",
+            Command::Plot { .. } => "mimic.plot",
+        }
+    }
+}
+
+/// What a command produced, before any file is written.
+pub enum Outcome {
+    /// The result object.
+    Value(Value),
+    /// Text to write to a file.
+    Write { path: PathBuf, text: String },
+    /// The program has errors: the error to answer.
+    Failed(jsonrpc::Error),
+}
+
+/// Runs the command's query (on the blocking thread).
+pub fn run(cmd: &Command, cx: &mut Ctx<'_>) -> mimic_ide::Cancellable<Outcome> {
+    let result = match cmd {
+        Command::Compile { format, .. } => cx.snap.compile(cx.file, *format)?,
+        Command::Timeline { json, .. } => cx.snap.timeline(cx.file, *json)?,
+        Command::Plot { .. } => cx.snap.plot_svg(cx.file)?,
+    };
+    let text = match result {
+        Ok(text) => text,
+        Err(diags) => return Ok(Outcome::Failed(failure(cmd.name(), &diags, cx)?)),
+    };
+    Ok(match cmd {
+        Command::Compile {
+            output: Some(out), ..
+        } => {
+            let base = crate::documents::uri_to_path(&cx.uri);
+            let path = if out.is_absolute() {
+                out.clone()
+            } else {
+                base.parent().unwrap_or(Path::new(".")).join(out)
+            };
+            Outcome::Write { path, text }
+        }
+        Command::Compile { .. } | Command::Timeline { .. } => {
+            Outcome::Value(json!({ "text": text }))
+        }
+        Command::Plot { .. } => Outcome::Value(json!({ "svg": text })),
+    })
+}
+
+/// The error listing a failed program's diagnostics, `path:line:col: code: message`.
+fn failure(
+    name: &str,
+    diags: &[IdeDiagnostic],
+    cx: &mut Ctx<'_>,
+) -> mimic_ide::Cancellable<jsonrpc::Error> {
+    let path = crate::documents::uri_to_path(&cx.uri);
+    let mut lines = Vec::with_capacity(diags.len());
+    let mut data = Vec::with_capacity(diags.len());
+    for d in diags {
+        let pos = convert::offset_to_position(&cx.rope, d.range.0, cx.enc);
+        let sev = match d.severity {
+            mimic_ide::Severity::Error => "error",
+            mimic_ide::Severity::Warning => "warning",
+            mimic_ide::Severity::Hint => "hint",
+        };
+        lines.push(format!(
+            "{}:{}:{}: {sev}[{}]: {}",
+            path.display(),
+            pos.line + 1,
+            pos.character + 1,
+            d.code,
+            d.message
+        ));
+        let rope = cx.rope.clone();
+        let pending = convert::diagnostic(&rope, d, &mut cx.texts, cx.enc)?;
+        data.push(serde_json::to_value(pending.diagnostic).unwrap_or(Value::Null));
+    }
+    let errors = diags
+        .iter()
+        .filter(|d| d.severity == mimic_ide::Severity::Error)
+        .count();
+    let message = format!("{name} failed: {errors} error(s)\n{}", lines.join("\n"));
+    Ok(jsonrpc::Error {
+        code: ErrorCode::ServerError(-32803),
+        message: message.into(),
+        data: Some(json!({ "diagnostics": data })),
+    })
+}
+
+/// Writes `text` to `path` atomically: a temporary file in the same folder,
+/// then a rename over the target.
+pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("output");
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let tmp = dir.join(format!(".{name}.{}.{n}.tmp", std::process::id()));
+    let result = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parse_compile() {
+        let args = [json!({"uri": "file:///a/b.mimic", "format": "csv", "output": "/tmp/x.csv"})];
+        let cmd = Command::parse("mimic.compile", &args).map_err(|e| e.message.to_string());
+        assert!(matches!(
+            cmd,
+            Ok(Command::Compile { format: Format::Csv, output: Some(ref p), .. }) if p == Path::new("/tmp/x.csv")
+        ));
+        let bare = Command::parse("mimic.plot", &[json!("file:///a.mimic")]).map_err(|e| e.code);
+        assert!(matches!(bare, Ok(Command::Plot { .. })));
+    }
+
+    #[test]
+    fn parse_errors() {
+        let e = Command::parse("mimic.compile", &[])
+            .map(|_| ())
+            .map_err(|e| e.code);
+        assert_eq!(e, Err(ErrorCode::InvalidParams));
+        let e = Command::parse(
+            "mimic.compile",
+            &[json!({"uri": "file:///a", "format": "xml"})],
+        );
+        assert!(e.is_err());
+        let e = Command::parse(
+            "mimic.timeline",
+            &[json!({"uri": "file:///a", "format": "csv"})],
+        );
+        assert!(e.is_err());
+        let e = Command::parse("mimic.nope", &[json!({"uri": "file:///a"})])
+            .map(|_| ())
+            .map_err(|e| e.code);
+        assert_eq!(e, Err(ErrorCode::MethodNotFound));
+        assert!(Command::parse("mimic.plot", &[json!(3)]).is_err());
+    }
+
+    #[test]
+    fn atomic_write() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("out.json");
+        write_atomically(&path, "{}").expect("write");
+        write_atomically(&path, "[1]").expect("overwrite");
+        assert_eq!(std::fs::read_to_string(&path).expect("read"), "[1]");
+        let leftovers = std::fs::read_dir(dir.path()).expect("dir").count();
+        assert_eq!(leftovers, 1);
+        assert!(write_atomically(&dir.path().join("no/such/dir/x"), "x").is_err());
+    }
+}

@@ -1,0 +1,239 @@
+//! Open documents: a rope per document, edited incrementally.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use mimic_ide::FileId;
+use ropey::Rope;
+use tower_lsp_server::ls_types::{TextDocumentContentChangeEvent, Uri};
+
+use crate::convert::{self, Encoding};
+
+/// What kind of file a document is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Language {
+    /// A MIMIC program.
+    Mimic,
+    /// An expression file (`.xpr`).
+    Xpr,
+}
+
+impl Language {
+    /// The kind of a document from its language id and path.
+    pub fn detect(language_id: &str, path: &Path) -> Language {
+        let ext_xpr = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("xpr"));
+        if ext_xpr || language_id.contains("xpr") {
+            Language::Xpr
+        } else {
+            Language::Mimic
+        }
+    }
+}
+
+/// One open document.
+#[derive(Clone, Debug)]
+pub struct Document {
+    /// The path the analysis knows the document by.
+    pub path: PathBuf,
+    /// The host's id of that path.
+    pub file: FileId,
+    /// The client's version of the text.
+    pub version: i32,
+    /// The text.
+    pub rope: Rope,
+    /// What kind of file it is.
+    pub language: Language,
+}
+
+impl Document {
+    /// The text as a shared string, for the analysis host.
+    pub fn text(&self) -> Arc<str> {
+        Arc::from(self.rope.to_string())
+    }
+
+    /// Applies the changes of one `didChange`, in order. A change without a
+    /// range replaces the whole text.
+    pub fn apply(&mut self, changes: &[TextDocumentContentChangeEvent], enc: Encoding) {
+        for change in changes {
+            match change.range {
+                Some(r) => {
+                    let chars = convert::char_range(&self.rope, r, enc);
+                    if !chars.is_empty() {
+                        self.rope.remove(chars.clone());
+                    }
+                    if !change.text.is_empty() {
+                        self.rope.insert(chars.start, &change.text);
+                    }
+                }
+                None => self.rope = Rope::from_str(&change.text),
+            }
+        }
+    }
+}
+
+/// Why a `didChange` was not applied.
+#[derive(Debug, PartialEq, Eq)]
+pub enum ChangeError {
+    /// The document is not open.
+    NotOpen,
+    /// The version does not follow the document's (it is logged; the
+    /// change is still applied, as the client's text is the truth).
+    Version { have: i32, got: i32 },
+}
+
+/// The open documents, by URI.
+#[derive(Default, Debug)]
+pub struct Documents {
+    docs: HashMap<Uri, Document>,
+}
+
+impl Documents {
+    /// Opens (or reopens) a document.
+    pub fn open(&mut self, uri: Uri, doc: Document) {
+        self.docs.insert(uri, doc);
+    }
+
+    /// Closes a document and returns it.
+    pub fn close(&mut self, uri: &Uri) -> Option<Document> {
+        self.docs.remove(uri)
+    }
+
+    /// The document at `uri`.
+    pub fn get(&self, uri: &Uri) -> Option<&Document> {
+        self.docs.get(uri)
+    }
+
+    /// Applies a `didChange`; a version that does not increase is reported
+    /// after the change is applied.
+    pub fn change(
+        &mut self,
+        uri: &Uri,
+        version: i32,
+        changes: &[TextDocumentContentChangeEvent],
+        enc: Encoding,
+    ) -> Result<&Document, (ChangeError, Option<&Document>)> {
+        let Some(doc) = self.docs.get_mut(uri) else {
+            return Err((ChangeError::NotOpen, None));
+        };
+        let have = doc.version;
+        doc.apply(changes, enc);
+        doc.version = version;
+        if version <= have {
+            return Err((ChangeError::Version { have, got: version }, Some(doc)));
+        }
+        Ok(doc)
+    }
+
+    /// The open document of the host's `file`, with its URI.
+    pub fn by_file(&self, file: FileId) -> Option<(&Uri, &Document)> {
+        self.docs.iter().find(|(_, d)| d.file == file)
+    }
+
+    /// All open documents.
+    pub fn iter(&self) -> impl Iterator<Item = (&Uri, &Document)> {
+        self.docs.iter()
+    }
+}
+
+/// The path the analysis knows a URI by: the file path of a `file:` URI,
+/// else the URI text itself (an untitled buffer).
+pub fn uri_to_path(uri: &Uri) -> PathBuf {
+    let is_file = uri.scheme().as_str().eq_ignore_ascii_case("file");
+    match uri.to_file_path() {
+        Some(p) if is_file => p.into_owned(),
+        _ => PathBuf::from(uri.as_str()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tower_lsp_server::ls_types::{Position, Range};
+
+    fn change(l0: u32, c0: u32, l1: u32, c1: u32, text: &str) -> TextDocumentContentChangeEvent {
+        TextDocumentContentChangeEvent {
+            range: Some(Range::new(Position::new(l0, c0), Position::new(l1, c1))),
+            range_length: None,
+            text: text.to_owned(),
+        }
+    }
+
+    fn doc(text: &str) -> Document {
+        Document {
+            path: PathBuf::from("/t.mimic"),
+            file: FileId(0),
+            version: 0,
+            rope: Rope::from_str(text),
+            language: Language::Mimic,
+        }
+    }
+
+    #[test]
+    fn edits_apply_in_order() {
+        let mut d = doc("main {\n  jaw;\n}\n");
+        d.apply(
+            &[change(1, 2, 1, 5, "eyelid"), change(1, 8, 1, 8, " <left>")],
+            Encoding::Utf16,
+        );
+        assert_eq!(d.rope.to_string(), "main {\n  eyelid <left>;\n}\n");
+    }
+
+    #[test]
+    fn utf16_edit_after_emoji_and_crlf() {
+        let mut d = doc("// 😀 é\r\nmain { jaw; }\r\n");
+        // After "// 😀 " (UTF-16: 2 + 1 + 2 + 1 = 6 units), replace "é".
+        d.apply(&[change(0, 6, 0, 7, "e")], Encoding::Utf16);
+        assert_eq!(d.rope.to_string(), "// 😀 e\r\nmain { jaw; }\r\n");
+        d.apply(&[change(1, 7, 1, 10, "lid")], Encoding::Utf16);
+        assert_eq!(d.rope.to_string(), "// 😀 e\r\nmain { lid; }\r\n");
+        // UTF-8 columns: "// 😀 " is 3 + 4 + 1 = 8 bytes.
+        d.apply(&[change(0, 8, 0, 9, "x")], Encoding::Utf8);
+        assert_eq!(d.rope.to_string(), "// 😀 x\r\nmain { lid; }\r\n");
+    }
+
+    #[test]
+    fn out_of_range_edits_clamp() {
+        let mut d = doc("ab\ncd");
+        d.apply(&[change(0, 99, 7, 3, "!")], Encoding::Utf16);
+        assert_eq!(d.rope.to_string(), "ab!");
+        d.apply(&[change(3, 0, 3, 0, "?")], Encoding::Utf8);
+        assert_eq!(d.rope.to_string(), "ab!?");
+    }
+
+    #[test]
+    fn full_replacement_and_versions() {
+        let mut docs = Documents::default();
+        let uri: Uri = "file:///t.mimic".parse().expect("uri");
+        docs.open(uri.clone(), doc("x"));
+        let full = TextDocumentContentChangeEvent {
+            range: None,
+            range_length: None,
+            text: "y".into(),
+        };
+        assert!(
+            docs.change(&uri, 1, std::slice::from_ref(&full), Encoding::Utf16)
+                .is_ok()
+        );
+        let err = docs
+            .change(&uri, 1, &[full], Encoding::Utf16)
+            .map(|_| ())
+            .map_err(|e| e.0);
+        assert_eq!(err, Err(ChangeError::Version { have: 1, got: 1 }));
+        assert_eq!(
+            docs.get(&uri).map(|d| d.rope.to_string()),
+            Some("y".to_owned())
+        );
+    }
+
+    #[test]
+    fn paths() {
+        let uri: Uri = "file:///tmp/a%20b/x.xpr".parse().expect("uri");
+        assert_eq!(uri_to_path(&uri), PathBuf::from("/tmp/a b/x.xpr"));
+        assert_eq!(Language::detect("mimic", &uri_to_path(&uri)), Language::Xpr);
+        let untitled: Uri = "untitled:Untitled-1".parse().expect("uri");
+        assert_eq!(uri_to_path(&untitled), PathBuf::from("untitled:Untitled-1"));
+    }
+}

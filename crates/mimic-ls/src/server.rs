@@ -1,0 +1,607 @@
+//! The `LanguageServer` implementation: protocol glue only. Analysis runs in
+//! [`Shared::query`], conversions live in [`crate::convert`].
+
+use std::sync::Arc;
+
+use serde_json::Value;
+use tower_lsp_server::jsonrpc::{self, ErrorCode, Result};
+use tower_lsp_server::ls_types::*;
+use tower_lsp_server::{Client, LanguageServer};
+
+use crate::capabilities::{capabilities, client_caps, file_watchers};
+use crate::commands::{self, Command, Outcome};
+use crate::config::Config;
+use crate::convert::{self, Encoding, FileLoc};
+use crate::documents::{Document, Language, uri_to_path};
+use crate::world::{Ctx, QueryError, Shared};
+
+/// The language server.
+pub struct Server {
+    client: Client,
+    shared: Arc<Shared>,
+}
+
+impl Server {
+    /// A server talking to `client`, sharing `shared` with the diagnostics task.
+    pub fn new(client: Client, shared: Arc<Shared>) -> Server {
+        Server { client, shared }
+    }
+
+    /// Another handle on the same server, for spawned tasks.
+    fn handle(&self) -> Server {
+        Server {
+            client: self.client.clone(),
+            shared: self.shared.clone(),
+        }
+    }
+
+    /// Runs a query on `uri`'s document; logs panics; maps cancellation to
+    /// `ContentModified`. `Ok(None)` if the document is not open.
+    async fn query<T, F>(&self, what: &str, uri: &Uri, f: F) -> Result<Option<T>>
+    where
+        T: Send + 'static,
+        F: FnOnce(&mut Ctx<'_>) -> mimic_ide::Cancellable<T> + Send + 'static,
+    {
+        match self.shared.query(what, uri, f).await {
+            Ok(v) => Ok(v),
+            Err(e) => {
+                if let QueryError::Panic(msg) = &e {
+                    let text = format!("mimic-ls: {what} panicked on {}: {msg}", uri.as_str());
+                    self.client.log_message(MessageType::ERROR, text).await;
+                }
+                Err(e.into_rpc(what))
+            }
+        }
+    }
+
+    async fn log(&self, typ: MessageType, text: String) {
+        self.client.log_message(typ, text).await;
+    }
+
+    /// Applies new settings and asks for everything that depends on them.
+    async fn apply_config(&self, config: Config, warnings: Vec<String>) {
+        let caps = {
+            let mut world = self.shared.lock();
+            world.host.set_settings(config.to_ide());
+            world.config = config;
+            world.mark_all_dirty();
+            world.caps
+        };
+        self.shared.changed.notify_one();
+        for w in warnings {
+            self.log(MessageType::WARNING, format!("mimic-ls: {w}"))
+                .await;
+        }
+        let client = self.client.clone();
+        tokio::spawn(async move {
+            // The answers do not matter; a client that fails them just keeps old hints.
+            if caps.inlay_refresh {
+                let _ = client.inlay_hint_refresh().await;
+            }
+            if caps.lens_refresh {
+                let _ = client.code_lens_refresh().await;
+            }
+            if caps.tokens_refresh {
+                let _ = client.semantic_tokens_refresh().await;
+            }
+        });
+    }
+
+    /// Pulls the `mimic` section with `workspace/configuration`.
+    async fn pull_config(&self) {
+        let item = ConfigurationItem {
+            scope_uri: None,
+            section: Some("mimic".to_owned()),
+        };
+        match self.client.configuration(vec![item]).await {
+            Ok(values) => {
+                let section = values.into_iter().next().unwrap_or(Value::Null);
+                let wrapped = serde_json::json!({ "mimic": section });
+                if let Some((c, w)) = Config::from_json(&wrapped) {
+                    self.apply_config(c, w).await;
+                }
+            }
+            Err(e) => {
+                self.log(
+                    MessageType::WARNING,
+                    format!("mimic-ls: workspace/configuration failed: {e}"),
+                )
+                .await
+            }
+        }
+    }
+}
+
+fn failed(message: String) -> jsonrpc::Error {
+    jsonrpc::Error {
+        code: ErrorCode::ServerError(-32803),
+        message: message.into(),
+        data: None,
+    }
+}
+
+/// Resolves URIs of locations (dropping those of files without one).
+fn locations(shared: &Shared, locs: Vec<FileLoc>) -> Vec<Location> {
+    shared.with_uris(|uri_of| locs.iter().filter_map(|l| l.location(uri_of)).collect())
+}
+
+impl LanguageServer for Server {
+    async fn initialize(&self, params: InitializeParams) -> Result<InitializeResult> {
+        let enc = Encoding::negotiate(
+            params
+                .capabilities
+                .general
+                .as_ref()
+                .and_then(|g| g.position_encodings.as_deref()),
+        );
+        let caps = client_caps(&params.capabilities);
+        let config = params
+            .initialization_options
+            .as_ref()
+            .and_then(Config::from_json);
+        {
+            let mut world = self.shared.lock();
+            world.enc = enc;
+            world.caps = caps;
+            world.settings_given = config.is_some();
+            if let Some((c, _)) = &config {
+                world.host.set_settings(c.to_ide());
+                world.config = c.clone();
+            }
+        }
+        Ok(InitializeResult {
+            capabilities: capabilities(enc),
+            server_info: Some(ServerInfo {
+                name: "mimic-ls".to_owned(),
+                version: Some(env!("CARGO_PKG_VERSION").to_owned()),
+            }),
+            offset_encoding: None,
+        })
+    }
+
+    async fn initialized(&self, _: InitializedParams) {
+        let (caps, given) = {
+            let world = self.shared.lock();
+            (world.caps, world.settings_given)
+        };
+        // Requests to the client run in a task of their own: a client that
+        // never answers must not hold a handler slot.
+        let this = self.handle();
+        tokio::spawn(async move {
+            if caps.watch_files
+                && let Err(e) = this.client.register_capability(vec![file_watchers()]).await
+            {
+                this.log(
+                    MessageType::WARNING,
+                    format!("mimic-ls: could not watch files: {e}"),
+                )
+                .await;
+            }
+            // Without initializationOptions the settings are pulled.
+            if caps.configuration && !given {
+                this.pull_config().await;
+            }
+        });
+    }
+
+    async fn shutdown(&self) -> Result<()> {
+        Ok(())
+    }
+
+    async fn did_open(&self, params: DidOpenTextDocumentParams) {
+        let doc = params.text_document;
+        let path = uri_to_path(&doc.uri);
+        {
+            let mut world = self.shared.lock();
+            let rope = ropey::Rope::from_str(&doc.text);
+            let file = world.host.set_file_text(&path, Arc::from(doc.text));
+            let language = Language::detect(&doc.language_id, &path);
+            world.docs.open(
+                doc.uri.clone(),
+                Document {
+                    path,
+                    file,
+                    version: doc.version,
+                    rope,
+                    language,
+                },
+            );
+            world.closed.remove(&doc.uri);
+            world.dirty.insert(doc.uri);
+        }
+        self.shared.changed.notify_one();
+    }
+
+    async fn did_change(&self, params: DidChangeTextDocumentParams) {
+        let uri = params.text_document.uri;
+        let version = params.text_document.version;
+        // Applied under the lock, before any `.await`: changes keep their order.
+        let problem = {
+            let mut guard = self.shared.lock();
+            let world = &mut *guard;
+            let (doc, problem) =
+                match world
+                    .docs
+                    .change(&uri, version, &params.content_changes, world.enc)
+                {
+                    Ok(doc) => (Some(doc), None),
+                    Err((e, doc)) => (doc, Some(e)),
+                };
+            if let Some(doc) = doc {
+                let (path, text) = (doc.path.clone(), doc.text());
+                world.host.set_file_text(&path, text);
+                world.dirty.insert(uri.clone());
+            }
+            problem
+        };
+        self.shared.changed.notify_one();
+        if let Some(p) = problem {
+            let text = format!(
+                "mimic-ls: didChange {} (version {version}): {p:?}",
+                uri.as_str()
+            );
+            self.log(MessageType::WARNING, text).await;
+        }
+    }
+
+    async fn did_close(&self, params: DidCloseTextDocumentParams) {
+        let uri = params.text_document.uri;
+        {
+            let mut world = self.shared.lock();
+            if let Some(doc) = world.docs.close(&uri) {
+                world.host.close_file(&doc.path);
+            }
+            world.dirty.remove(&uri);
+            world.closed.insert(uri);
+            world.mark_all_dirty();
+        }
+        self.shared.changed.notify_one();
+    }
+
+    async fn did_change_configuration(&self, params: DidChangeConfigurationParams) {
+        match Config::from_json(&params.settings) {
+            Some((c, w)) => self.apply_config(c, w).await,
+            None if self.shared.lock().caps.configuration => {
+                let this = self.handle();
+                tokio::spawn(async move { this.pull_config().await });
+            }
+            None => {}
+        }
+    }
+
+    async fn did_change_watched_files(&self, params: DidChangeWatchedFilesParams) {
+        {
+            let mut world = self.shared.lock();
+            for change in params.changes {
+                // The host ignores open files (the editor's text wins) and
+                // files no program reads.
+                world.host.file_changed_on_disk(&uri_to_path(&change.uri));
+            }
+            world.mark_all_dirty();
+        }
+        self.shared.changed.notify_one();
+    }
+
+    async fn hover(&self, params: HoverParams) -> Result<Option<Hover>> {
+        let p = params.text_document_position_params;
+        let r = self.query("hover", &p.text_document.uri, move |cx| {
+            let h = cx.snap.hover(cx.file, cx.offset(p.position))?;
+            Ok(h.map(|h| convert::hover(&cx.rope, &h, cx.enc)))
+        });
+        Ok(r.await?.flatten())
+    }
+
+    async fn code_lens(&self, params: CodeLensParams) -> Result<Option<Vec<CodeLens>>> {
+        self.query("codeLens", &params.text_document.uri, |cx| {
+            let lenses = cx.snap.code_lenses(cx.file)?;
+            Ok(lenses
+                .iter()
+                .map(|l| convert::code_lens(&cx.rope, l, &cx.uri, cx.enc))
+                .collect())
+        })
+        .await
+    }
+
+    async fn inlay_hint(&self, params: InlayHintParams) -> Result<Option<Vec<InlayHint>>> {
+        let range = params.range;
+        self.query("inlayHint", &params.text_document.uri, move |cx| {
+            if !cx.config.inlay_hints {
+                return Ok(Vec::new());
+            }
+            let hints = cx
+                .snap
+                .inlay_hints(cx.file, convert::offset_range(&cx.rope, range, cx.enc))?;
+            Ok(hints
+                .iter()
+                .map(|h| convert::inlay_hint(&cx.rope, h, cx.enc))
+                .collect())
+        })
+        .await
+    }
+
+    async fn semantic_tokens_full(
+        &self,
+        params: SemanticTokensParams,
+    ) -> Result<Option<SemanticTokensResult>> {
+        let r = self.query("semanticTokens/full", &params.text_document.uri, |cx| {
+            let tokens = cx.snap.semantic_tokens(cx.file)?;
+            Ok(convert::semantic_tokens(&cx.rope, tokens, cx.enc, None))
+        });
+        Ok(r.await?.map(|data| {
+            SemanticTokensResult::Tokens(SemanticTokens {
+                result_id: None,
+                data,
+            })
+        }))
+    }
+
+    async fn semantic_tokens_range(
+        &self,
+        params: SemanticTokensRangeParams,
+    ) -> Result<Option<SemanticTokensRangeResult>> {
+        let range = params.range;
+        let r = self.query(
+            "semanticTokens/range",
+            &params.text_document.uri,
+            move |cx| {
+                let tokens = cx.snap.semantic_tokens(cx.file)?;
+                let within = convert::offset_range(&cx.rope, range, cx.enc);
+                Ok(convert::semantic_tokens(
+                    &cx.rope,
+                    tokens,
+                    cx.enc,
+                    Some(within),
+                ))
+            },
+        );
+        Ok(r.await?.map(|data| {
+            SemanticTokensRangeResult::Tokens(SemanticTokens {
+                result_id: None,
+                data,
+            })
+        }))
+    }
+
+    async fn completion(&self, params: CompletionParams) -> Result<Option<CompletionResponse>> {
+        let p = params.text_document_position;
+        let r = self.query("completion", &p.text_document.uri, move |cx| {
+            let items = cx.snap.completions(cx.file, cx.offset(p.position))?;
+            Ok(items
+                .iter()
+                .map(|c| convert::completion(c, cx.caps.snippets))
+                .collect())
+        });
+        Ok(r.await?.map(CompletionResponse::Array))
+    }
+
+    async fn goto_definition(
+        &self,
+        params: GotoDefinitionParams,
+    ) -> Result<Option<GotoDefinitionResponse>> {
+        let p = params.text_document_position_params;
+        let r = self.query("definition", &p.text_document.uri, move |cx| {
+            let targets = cx.snap.goto_definition(cx.file, cx.offset(p.position))?;
+            let mut out = Vec::with_capacity(targets.len());
+            for t in targets {
+                out.push(FileLoc::new(&mut cx.texts, t.file, t.focus_range, cx.enc)?);
+            }
+            Ok(out)
+        });
+        let locs = r.await?.unwrap_or_default();
+        Ok(Some(GotoDefinitionResponse::Array(locations(
+            &self.shared,
+            locs,
+        ))))
+    }
+
+    async fn references(&self, params: ReferenceParams) -> Result<Option<Vec<Location>>> {
+        let p = params.text_document_position;
+        let decl = params.context.include_declaration;
+        let r = self.query("references", &p.text_document.uri, move |cx| {
+            let refs = cx.snap.references(cx.file, cx.offset(p.position), decl)?;
+            let mut out = Vec::with_capacity(refs.len());
+            for fr in refs {
+                out.push(FileLoc::new(&mut cx.texts, fr.file, fr.range, cx.enc)?);
+            }
+            Ok(out)
+        });
+        let locs = r.await?.unwrap_or_default();
+        Ok(Some(locations(&self.shared, locs)))
+    }
+
+    async fn document_highlight(
+        &self,
+        params: DocumentHighlightParams,
+    ) -> Result<Option<Vec<DocumentHighlight>>> {
+        let p = params.text_document_position_params;
+        self.query("documentHighlight", &p.text_document.uri, move |cx| {
+            let hs = cx
+                .snap
+                .document_highlights(cx.file, cx.offset(p.position))?;
+            Ok(hs
+                .iter()
+                .map(|h| convert::highlight(&cx.rope, h, cx.enc))
+                .collect())
+        })
+        .await
+    }
+
+    async fn prepare_rename(
+        &self,
+        params: TextDocumentPositionParams,
+    ) -> Result<Option<PrepareRenameResponse>> {
+        let r = self.query("prepareRename", &params.text_document.uri, move |cx| {
+            let answer = cx
+                .snap
+                .prepare_rename(cx.file, cx.offset(params.position))?;
+            Ok(answer.map(|r| convert::range(&cx.rope, r, cx.enc)))
+        });
+        match r.await? {
+            None => Ok(None),
+            Some(Ok(range)) => Ok(Some(PrepareRenameResponse::Range(range))),
+            Some(Err(msg)) => Err(failed(msg)),
+        }
+    }
+
+    async fn rename(&self, params: RenameParams) -> Result<Option<WorkspaceEdit>> {
+        let p = params.text_document_position;
+        let new_name = params.new_name;
+        let r = self.query("rename", &p.text_document.uri, move |cx| {
+            match cx.snap.rename(cx.file, cx.offset(p.position), &new_name)? {
+                Ok(change) => Ok(Ok(convert::source_change(&mut cx.texts, &change, cx.enc)?)),
+                Err(msg) => Ok(Err(msg)),
+            }
+        });
+        match r.await? {
+            None => Ok(None),
+            Some(Ok(edits)) => Ok(Some(
+                self.shared.with_uris(|u| convert::workspace_edit(edits, u)),
+            )),
+            Some(Err(msg)) => Err(failed(msg)),
+        }
+    }
+
+    async fn document_symbol(
+        &self,
+        params: DocumentSymbolParams,
+    ) -> Result<Option<DocumentSymbolResponse>> {
+        let r = self.query("documentSymbol", &params.text_document.uri, |cx| {
+            let syms = cx.snap.document_symbols(cx.file)?;
+            Ok(syms
+                .iter()
+                .map(|s| convert::document_symbol(&cx.rope, s, cx.enc))
+                .collect())
+        });
+        Ok(r.await?.map(DocumentSymbolResponse::Nested))
+    }
+
+    async fn folding_range(&self, params: FoldingRangeParams) -> Result<Option<Vec<FoldingRange>>> {
+        self.query("foldingRange", &params.text_document.uri, |cx| {
+            let folds = cx.snap.folding_ranges(cx.file)?;
+            Ok(folds
+                .iter()
+                .filter_map(|f| convert::folding_range(&cx.rope, f, cx.enc))
+                .collect())
+        })
+        .await
+    }
+
+    async fn selection_range(
+        &self,
+        params: SelectionRangeParams,
+    ) -> Result<Option<Vec<SelectionRange>>> {
+        let positions = params.positions;
+        self.query("selectionRange", &params.text_document.uri, move |cx| {
+            let offsets: Vec<u32> = positions.iter().map(|p| cx.offset(*p)).collect();
+            let ranges = cx.snap.selection_ranges(cx.file, &offsets)?;
+            Ok(positions
+                .iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    convert::selection_range(&cx.rope, ranges.get(i).map_or(&[], |v| v), *p, cx.enc)
+                })
+                .collect())
+        })
+        .await
+    }
+
+    async fn formatting(&self, params: DocumentFormattingParams) -> Result<Option<Vec<TextEdit>>> {
+        let r = self.query("formatting", &params.text_document.uri, |cx| {
+            let edits = cx.snap.format(cx.file)?;
+            Ok(edits.map(|es| {
+                es.iter()
+                    .map(|e| convert::text_edit(&cx.rope, e, cx.enc))
+                    .collect()
+            }))
+        });
+        Ok(r.await?.flatten())
+    }
+
+    async fn range_formatting(
+        &self,
+        params: DocumentRangeFormattingParams,
+    ) -> Result<Option<Vec<TextEdit>>> {
+        let range = params.range;
+        let r = self.query("rangeFormatting", &params.text_document.uri, move |cx| {
+            let edits = cx
+                .snap
+                .format_range(cx.file, convert::offset_range(&cx.rope, range, cx.enc))?;
+            Ok(edits.map(|es| {
+                es.iter()
+                    .map(|e| convert::text_edit(&cx.rope, e, cx.enc))
+                    .collect()
+            }))
+        });
+        Ok(r.await?.flatten())
+    }
+
+    async fn code_action(&self, params: CodeActionParams) -> Result<Option<CodeActionResponse>> {
+        let range = params.range;
+        let r = self.query("codeAction", &params.text_document.uri, move |cx| {
+            let assists = cx
+                .snap
+                .code_actions(cx.file, convert::offset_range(&cx.rope, range, cx.enc))?;
+            let mut out = Vec::with_capacity(assists.len());
+            for a in assists {
+                let edits = convert::source_change(&mut cx.texts, &a.change, cx.enc)?;
+                out.push((a, edits));
+            }
+            Ok(out)
+        });
+        let Some(assists) = r.await? else {
+            return Ok(None);
+        };
+        let context = params.context.diagnostics;
+        let only = params.context.only;
+        Ok(Some(self.shared.with_uris(|uri_of| {
+            assists
+                .into_iter()
+                .map(|(a, edits)| convert::code_action(&a, edits, &context, uri_of))
+                .filter(|a| match (&only, &a.kind) {
+                    (Some(only), Some(kind)) => {
+                        only.iter().any(|o| kind.as_str().starts_with(o.as_str()))
+                    }
+                    _ => true,
+                })
+                .map(CodeActionOrCommand::CodeAction)
+                .collect()
+        })))
+    }
+
+    async fn execute_command(&self, params: ExecuteCommandParams) -> Result<Option<Value>> {
+        let cmd = Arc::new(Command::parse(&params.command, &params.arguments)?);
+        let uri = cmd.uri().clone();
+        let run = cmd.clone();
+        let outcome = self
+            .query(cmd.name(), &uri, move |cx| commands::run(&run, cx))
+            .await?;
+        match outcome {
+            None => Err(commands::invalid(format!(
+                "{}: {} is not open",
+                cmd.name(),
+                uri.as_str()
+            ))),
+            Some(Outcome::Value(v)) => Ok(Some(v)),
+            Some(Outcome::Failed(e)) => Err(e),
+            Some(Outcome::Write { path, text }) => {
+                let written = path.clone();
+                let result =
+                    tokio::task::spawn_blocking(move || commands::write_atomically(&path, &text))
+                        .await;
+                match result {
+                    Ok(Ok(())) => Ok(Some(
+                        serde_json::json!({ "written": written.display().to_string() }),
+                    )),
+                    Ok(Err(e)) => Err(failed(format!(
+                        "mimic.compile: cannot write {}: {e}",
+                        written.display()
+                    ))),
+                    Err(e) => Err(failed(format!(
+                        "mimic.compile: cannot write {}: {e}",
+                        written.display()
+                    ))),
+                }
+            }
+        }
+    }
+}

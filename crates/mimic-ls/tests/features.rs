@@ -1,0 +1,233 @@
+//! End-to-end tests of the editor features and commands over JSON-RPC.
+
+mod common;
+
+use common::fixtures::*;
+use common::{Client, server_binary};
+use serde_json::{Value, json};
+
+#[test]
+fn compile_writes_output_and_reports_errors() {
+    let dir = project();
+    let mut c = start(true);
+    let (uri, _) = open(&mut c, dir.path(), "paper-table2.mimic");
+    let out = dir.path().join("out/tracks.csv");
+    std::fs::create_dir_all(out.parent().expect("parent")).expect("mkdir");
+    let args = json!([{ "uri": uri, "format": "csv", "output": out.display().to_string() }]);
+    let r = c.call(
+        "workspace/executeCommand",
+        json!({ "command": "mimic.compile", "arguments": args }),
+    );
+    assert_eq!(r["written"], out.display().to_string());
+    let csv = std::fs::read_to_string(&out).expect("written");
+    assert!(
+        csv.contains("jaw,") && csv.contains("eyelid_right,"),
+        "{csv}"
+    );
+
+    let timeline = c.call(
+        "workspace/executeCommand",
+        json!({ "command": "mimic.timeline", "arguments": [{ "uri": uri }] }),
+    );
+    assert!(
+        timeline["text"]
+            .as_str()
+            .is_some_and(|t| t.contains("parallel")),
+        "{timeline}"
+    );
+    let plot = c.call(
+        "workspace/executeCommand",
+        json!({ "command": "mimic.plot", "arguments": [{ "uri": uri }] }),
+    );
+    let svg = plot["svg"].as_str().unwrap_or_default();
+    assert!(svg.contains("<svg") && svg.contains("jaw"), "{plot}");
+
+    let bad = open_text(
+        &mut c,
+        dir.path(),
+        "bad.mimic",
+        "main { jaw <in=1,value=1>; nope <min=1>; }\n",
+    );
+    let err = c
+        .request(
+            "workspace/executeCommand",
+            json!({ "command": "mimic.compile", "arguments": [{ "uri": bad }] }),
+        )
+        .expect_err("a program with errors does not compile");
+    assert_eq!(err["code"], -32803);
+    assert!(
+        err["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("bad.mimic:1:")),
+        "{err}"
+    );
+    let unknown = c.request(
+        "workspace/executeCommand",
+        json!({ "command": "mimic.compile", "arguments": [] }),
+    );
+    assert_eq!(unknown.expect_err("no argument")["code"], -32602);
+    assert!(c.shutdown().success());
+}
+
+#[test]
+fn rename_macro_updates_every_use() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut c = start(false);
+    let text = "def blink { eyelid_left <in=0.1,out=0.1,value=1>; }\nmain {\n  blink;\n  jaw <in=1,value=0.5>;\n  blink;\n}\n";
+    let uri = open_text(&mut c, dir.path(), "blink.mimic", text);
+    let prep = c.call("textDocument/prepareRename", at(&uri, (2, 3)));
+    assert_eq!(
+        prep["start"],
+        json!({ "line": 2, "character": 2 }),
+        "{prep}"
+    );
+    let mut params = at(&uri, (2, 3));
+    params["newName"] = json!("wink");
+    let edit = c.call("textDocument/rename", params);
+    let edits = edit["changes"][&uri]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
+    assert_eq!(edits.len(), 3, "{edit}");
+    let renamed = apply_edits(text, &edits);
+    assert_eq!(renamed, text.replace("blink", "wink"));
+    // Not a renamable name: an error with a message.
+    let mut params = at(&uri, (1, 1));
+    params["newName"] = json!("x");
+    let err = c
+        .request("textDocument/rename", params)
+        .expect_err("main is not renamable");
+    assert!(
+        err["message"].as_str().is_some_and(|m| !m.is_empty()),
+        "{err}"
+    );
+
+    // Definition, references, highlights on the use.
+    let def = c.call("textDocument/definition", at(&uri, (4, 3)));
+    assert_eq!(
+        def[0]["range"]["start"],
+        json!({ "line": 0, "character": 4 }),
+        "{def}"
+    );
+    let mut params = at(&uri, (4, 3));
+    params["context"] = json!({ "includeDeclaration": true });
+    let refs = c.call("textDocument/references", params);
+    assert_eq!(refs.as_array().map_or(0, Vec::len), 3, "{refs}");
+    let hl = c.call("textDocument/documentHighlight", at(&uri, (4, 3)));
+    assert_eq!(hl.as_array().map_or(0, Vec::len), 3, "{hl}");
+    assert!(c.shutdown().success());
+}
+
+#[test]
+fn formatting_symbols_folds_and_more() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut c = start(false);
+    let text = "def  b {eyelid_left<in=1,value=1>;}\nmain{\nb;\n   jaw <in=1,value=0.5>;\n}\n";
+    let uri = open_text(&mut c, dir.path(), "fmt.mimic", text);
+    let doc = json!({ "textDocument": { "uri": uri } });
+    let mut params = doc.clone();
+    params["options"] = json!({ "tabSize": 2, "insertSpaces": true });
+    let edits = c.call("textDocument/formatting", params.clone());
+    assert!(edits.as_array().is_some_and(|e| !e.is_empty()), "{edits}");
+    params["range"] =
+        json!({ "start": { "line": 1, "character": 0 }, "end": { "line": 4, "character": 1 } });
+    c.call("textDocument/rangeFormatting", params);
+
+    let symbols = c.call("textDocument/documentSymbol", doc.clone());
+    let names = symbols.to_string();
+    assert!(
+        names.contains("\"b\"") && names.contains("main"),
+        "{symbols}"
+    );
+    let folds = c.call("textDocument/foldingRange", doc.clone());
+    assert!(
+        folds
+            .as_array()
+            .is_some_and(|f| f.iter().any(|f| f["startLine"] == 1)),
+        "{folds}"
+    );
+    let sel = c.call(
+        "textDocument/selectionRange",
+        json!({ "textDocument": { "uri": uri }, "positions": [{ "line": 3, "character": 4 }] }),
+    );
+    assert!(sel[0]["parent"].is_object(), "{sel}");
+    let range =
+        json!({ "start": { "line": 0, "character": 0 }, "end": { "line": 5, "character": 0 } });
+    let hints = c.call(
+        "textDocument/inlayHint",
+        json!({ "textDocument": { "uri": uri }, "range": range }),
+    );
+    assert!(hints.is_array(), "{hints}");
+    let tokens = c.call(
+        "textDocument/semanticTokens/range",
+        json!({ "textDocument": { "uri": uri }, "range": range }),
+    );
+    assert!(tokens["data"].is_array(), "{tokens}");
+    assert!(c.shutdown().success());
+}
+
+#[test]
+fn quick_fix_for_unknown_name() {
+    let dir = project();
+    // Under a profile, `blnk` is no parameter (the project file chooses it).
+    std::fs::write(dir.path().join("mimic.toml"), "profile = \"paper\"\n").expect("mimic.toml");
+    let mut c = start(false);
+    let text = "def blink { eyelid_left <in=0.1,value=1>; }\nmain { blnk; }\n";
+    let uri = open_text(&mut c, dir.path(), "fix.mimic", text);
+    let diags = c.diagnostics(&uri, Some(1));
+    let err = errors(&diags)
+        .first()
+        .map(|d| (*d).clone())
+        .expect("unknown name error");
+    let params = json!({ "textDocument": { "uri": uri }, "range": err["range"], "context": { "diagnostics": [err] } });
+    let actions = c.call("textDocument/codeAction", params);
+    let fix = actions
+        .as_array()
+        .into_iter()
+        .flatten()
+        .find(|a| a["kind"] == "quickfix");
+    let fix = fix.expect("a quick fix");
+    assert_eq!(fix["diagnostics"][0]["code"], err["code"], "{fix}");
+    let edits = fix["edit"]["changes"][&uri]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
+    assert!(
+        apply_edits(text, &edits).contains("main { blink; }"),
+        "{fix}"
+    );
+    assert!(c.shutdown().success());
+}
+
+#[test]
+fn a_panicking_request_is_answered_and_logged() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut c = Client::spawn_with_env(server_binary(), &[("MIMIC_LS_TEST_PANIC", "hover")]);
+    c.initialize(false, Value::Null);
+    let uri = open_text(
+        &mut c,
+        dir.path(),
+        "p.mimic",
+        "main { jaw <in=1,value=1>; }\n",
+    );
+    let err = c
+        .request("textDocument/hover", at(&uri, (0, 8)))
+        .expect_err("hover panics");
+    assert_eq!(err["code"], -32603, "{err}");
+    let log = c.wait_for("window/logMessage", |p| {
+        p["type"] == 1
+            && p["message"]
+                .as_str()
+                .is_some_and(|m| m.contains("hover panicked"))
+    });
+    assert!(
+        log["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("MIMIC_LS_TEST_PANIC"))
+    );
+    // The server goes on: other requests and diagnostics still work.
+    let items = c.call("textDocument/completion", at(&uri, (0, 11)));
+    assert!(items.is_array(), "{items}");
+    assert!(errors(&c.diagnostics(&uri, Some(1))).is_empty());
+    assert!(c.shutdown().success());
+}
