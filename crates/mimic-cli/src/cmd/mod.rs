@@ -2,6 +2,7 @@
 
 pub mod check;
 pub mod compile;
+pub mod fmt;
 pub mod parse;
 pub mod plot;
 pub mod timeline;
