@@ -271,24 +271,12 @@ fn token_range(token: &SyntaxToken) -> (u32, u32) {
     (r.start().into(), r.end().into())
 }
 
-/// The range of a node without leading and trailing trivia.
+/// The range of a node's text. The parser attaches leading and trailing
+/// trivia to the parent, so this is exactly the node's code (a test below
+/// checks it on every conformance case).
 pub fn node_range(node: &SyntaxNode) -> (u32, u32) {
-    let whole = node.text_range();
-    let inside = |t: &SyntaxToken| whole.contains_range(t.text_range());
-    let mut first = node.first_token();
-    while let Some(t) = first.as_ref().filter(|t| t.kind().is_trivia() && inside(t)) {
-        first = t.next_token();
-    }
-    let mut last = node.last_token();
-    while let Some(t) = last.as_ref().filter(|t| t.kind().is_trivia() && inside(t)) {
-        last = t.prev_token();
-    }
-    match (first.filter(inside), last.filter(inside)) {
-        (Some(first), Some(last)) if first.text_range().start() <= last.text_range().end() => {
-            (token_range(&first).0, token_range(&last).1)
-        }
-        _ => (whole.start().into(), whole.end().into()),
-    }
+    let r = node.text_range();
+    (r.start().into(), r.end().into())
 }
 
 /// Checks of one parameter list.
@@ -611,5 +599,31 @@ fn same_slot(a: ParamName, b: ParamName) -> bool {
             true
         }
         _ => a == b,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::node_range;
+
+    #[test]
+    fn nodes_start_and_end_at_significant_tokens() {
+        let dir =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/conformance/cases");
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "mimic") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                let parse = mimic_syntax::parse(&text);
+                for node in parse.syntax_node().descendants().skip(1) {
+                    let r = node.text_range();
+                    assert_eq!(
+                        node_range(&node),
+                        (r.start().into(), r.end().into()),
+                        "{node:?} in {path:?}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -138,6 +138,20 @@ impl Decimal {
         if self.is_zero() {
             return 0.0;
         }
+        // Clinger's fast path: with at most 15 digits and a power of ten up
+        // to 10^22, both are exact binary64s and one operation rounds once.
+        if self.digits.len() <= 15
+            && (-22..=22).contains(&self.exponent)
+            && let Ok(mantissa) = self.digits.parse::<u64>()
+        {
+            let power = 10f64.powi(self.exponent.unsigned_abs() as i32);
+            let magnitude = if self.exponent >= 0 {
+                mantissa as f64 * power
+            } else {
+                mantissa as f64 / power
+            };
+            return if self.negative { -magnitude } else { magnitude };
+        }
         let sign = if self.negative { "-" } else { "" };
         format!("{sign}{}e{}", self.digits, self.exponent)
             .parse()

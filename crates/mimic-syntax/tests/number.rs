@@ -228,3 +228,27 @@ proptest! {
         prop_assert_eq!(one_number, Decimal::parse(&text).is_some(), "{:?}", tokens);
     }
 }
+
+proptest::proptest! {
+    /// `to_f64` (with its fast path) reads exactly what the standard parser reads.
+    #[test]
+    fn to_f64_matches_the_standard_parser(
+        mantissa in 0u64..10_000_000_000_000_000,
+        point in 0usize..20,
+        exponent in -30i32..30,
+        negative in proptest::bool::ANY,
+    ) {
+        let digits = mantissa.to_string();
+        let point = point.min(digits.len());
+        let text = format!(
+            "{}{}.{}e{exponent}",
+            if negative { "-" } else { "" },
+            &digits[..digits.len() - point],
+            &digits[digits.len() - point..]
+        );
+        let text = text.replacen("-.", "-0.", 1);
+        let text = if text.starts_with('.') { format!("0{text}") } else { text };
+        let expected: f64 = text.parse().unwrap();
+        proptest::prop_assert_eq!(d(&text).to_f64(), expected, "{}", text);
+    }
+}
