@@ -10,9 +10,10 @@ use mimic_syntax::number::Decimal;
 use crate::config::Config;
 use crate::diagnostic::{Code, Diagnostic};
 use crate::names::{DefId, DefKind, Definitions, Use, did_you_mean};
-use crate::params::{ParamChecker, ParamName, Params, Position, names_in, node_range};
+use crate::params::{ParamChecker, ParamName, Params, Position, names_in, node_range, read_params};
 use crate::resolved::Name;
 use crate::time::Time;
+use mimic_syntax::ast::ParamParts;
 
 /// Index of a node in [`Lowered::nodes`].
 pub type NodeId = usize;
@@ -128,7 +129,7 @@ impl<'a> Lowerer<'a> {
             && let Some(group) = main.group()
         {
             let list = main.params();
-            let params = self.check_params(list.as_ref(), Position::Main, false);
+            let params = self.check_params(&read_params(list.as_ref()), Position::Main, false);
             let start = match &list {
                 Some(list) => node_range(list.syntax()).0,
                 None => node_range(group.syntax()).0,
@@ -141,7 +142,7 @@ impl<'a> Lowerer<'a> {
 
     fn check_params(
         &mut self,
-        list: Option<&ast::ParamList>,
+        list: &[ParamParts],
         position: Position,
         in_sequence: bool,
     ) -> Params {
@@ -198,7 +199,11 @@ impl<'a> Lowerer<'a> {
         let range = node_range(action.syntax());
         match action {
             ast::Action::Group(g) => {
-                let params = self.check_params(g.params().as_ref(), Position::Group, in_sequence);
+                let params = self.check_params(
+                    &read_params(g.params().as_ref()),
+                    Position::Group,
+                    in_sequence,
+                );
                 match g.group() {
                     Some(group) => self.lower_group(&group, params, range),
                     None => self.push(NodeKind::Invalid, params, range),
@@ -208,7 +213,7 @@ impl<'a> Lowerer<'a> {
                 let Some(name) = named.name() else {
                     return self.push(NodeKind::Invalid, Params::default(), range);
                 };
-                let list = named.params();
+                let list = read_params(named.params().as_ref());
                 if let Some((def, definition)) = self.defs.get(name.text()) {
                     self.lowered.uses.push(Use {
                         def,
@@ -221,13 +226,13 @@ impl<'a> Lowerer<'a> {
                             (Position::Expression, NodeKind::Expression(def))
                         }
                     };
-                    let params = self.check_params(list.as_ref(), position, in_sequence);
+                    let params = self.check_params(&list, position, in_sequence);
                     return self.push(kind, params, range);
                 }
                 let Some(parameter) = self.parameter(&name) else {
                     return self.push(NodeKind::Invalid, Params::default(), range);
                 };
-                let names = names_in(list.as_ref());
+                let names = names_in(&list);
                 let fade = names.iter().any(|n| n.is_fade());
                 let oscillation = names.iter().any(|n| n.is_oscillation());
                 let position = match (fade, oscillation) {
@@ -260,7 +265,7 @@ impl<'a> Lowerer<'a> {
                         return self.push(NodeKind::Invalid, Params::default(), range);
                     }
                 };
-                let mut params = self.check_params(list.as_ref(), position, in_sequence);
+                let mut params = self.check_params(&list, position, in_sequence);
                 if position == Position::Fade {
                     self.check_fade(&mut params, &parameter, range);
                     self.push(NodeKind::Fade(parameter), params, range)
@@ -291,8 +296,11 @@ impl<'a> Lowerer<'a> {
                 let Some(parameter) = self.parameter(&name) else {
                     return self.push(NodeKind::Invalid, Params::default(), range);
                 };
-                let params =
-                    self.check_params(k.params().as_ref(), Position::Keyframes, in_sequence);
+                let params = self.check_params(
+                    &read_params(k.params().as_ref()),
+                    Position::Keyframes,
+                    in_sequence,
+                );
                 match k.keyframes().and_then(|keys| self.keyframes(&keys, range)) {
                     Some((times, values)) => self.push(
                         NodeKind::Keyframes {

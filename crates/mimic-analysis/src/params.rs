@@ -1,7 +1,7 @@
 //! Action parameters `< ... >`: what each name means, where it may stand,
 //! and the checks of spec section 3.
 
-use mimic_syntax::ast::{AstNode, Param, ParamList, ParamValue};
+use mimic_syntax::ast::{ParamList, ParamParts, ParamValue};
 use mimic_syntax::number::Decimal;
 use mimic_syntax::{SyntaxNode, SyntaxToken};
 
@@ -258,11 +258,19 @@ pub struct Params {
     pub invalid: bool,
 }
 
-/// The names present in a parameter list (valid names only).
-pub fn names_in(list: Option<&ParamList>) -> Vec<ParamName> {
+/// The parameters of a list, each read in one pass.
+pub fn read_params(list: Option<&ParamList>) -> Vec<ParamParts> {
     list.into_iter()
         .flat_map(|l| l.params())
-        .filter_map(|p| p.name().and_then(|n| ParamName::from_word(n.text())))
+        .map(|p| p.parts())
+        .collect()
+}
+
+/// The names present in a parameter list (valid names only).
+pub fn names_in(params: &[ParamParts]) -> Vec<ParamName> {
+    params
+        .iter()
+        .filter_map(|p| p.name.as_ref().and_then(|n| ParamName::from_word(n.text())))
         .collect()
 }
 
@@ -300,22 +308,14 @@ impl ParamChecker<'_> {
 
     /// Checks `list` standing on `position`; `in_sequence` tells whether the
     /// action stands directly in a sequence.
-    pub fn check(
-        &mut self,
-        list: Option<&ParamList>,
-        position: Position,
-        in_sequence: bool,
-    ) -> Params {
+    pub fn check(&mut self, list: &[ParamParts], position: Position, in_sequence: bool) -> Params {
         let mut params = Params::default();
-        let Some(list) = list else {
-            return params;
-        };
         let mut seen: Vec<(ParamName, (u32, u32))> = Vec::new();
-        for param in list.params() {
-            let Some(name_token) = param.name() else {
+        for param in list {
+            let Some(name_token) = &param.name else {
                 continue;
             };
-            let range = node_range(param.syntax());
+            let range = (param.range.start().into(), param.range.end().into());
             let word = name_token.text();
             let Some(name) = ParamName::from_word(word) else {
                 let mut d = Diagnostic::error(
@@ -405,7 +405,7 @@ impl ParamChecker<'_> {
                 params.invalid = true;
                 continue;
             }
-            if !self.apply(&param, name, word, range, &mut params) {
+            if !self.apply(param, name, word, range, &mut params) {
                 params.invalid = true;
             }
         }
@@ -415,14 +415,14 @@ impl ParamChecker<'_> {
     /// Reads the value of one parameter into `params`; false on a problem.
     fn apply(
         &mut self,
-        param: &Param,
+        param: &ParamParts,
         name: ParamName,
         word: &str,
         range: (u32, u32),
         params: &mut Params,
     ) -> bool {
-        let value = param.value();
-        match (name.value_rule(), &value, param.eq_token()) {
+        let value = param.value.clone();
+        match (name.value_rule(), &value, &param.eq) {
             (ValueRule::Required, None, None) => {
                 self.report(
                     Diagnostic::error(Code::NeedsValue, range, format!("`{word}` needs a value"))

@@ -443,7 +443,57 @@ impl ParamValue {
     }
 }
 
+/// The pieces of one parameter, read in a single pass over its tokens.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ParamParts {
+    /// The parameter's name (before `=`).
+    pub name: Option<SyntaxToken>,
+    /// The `=` token.
+    pub eq: Option<SyntaxToken>,
+    /// The value after `=`.
+    pub value: Option<ParamValue>,
+    /// The parameter's text range.
+    pub range: rowan::TextRange,
+}
+
 impl Param {
+    /// Name, `=` and value at once (what [`Param::name`], [`Param::eq_token`]
+    /// and [`Param::value`] give one by one).
+    pub fn parts(&self) -> ParamParts {
+        let mut parts = ParamParts {
+            name: None,
+            eq: None,
+            value: None,
+            range: self.0.text_range(),
+        };
+        for token in self
+            .0
+            .children_with_tokens()
+            .filter_map(|it| it.into_token())
+        {
+            let kind = token.kind();
+            if kind.is_trivia() || kind == ERROR_TOKEN {
+                continue;
+            }
+            match (&parts.eq, kind) {
+                (None, EQ) => parts.eq = Some(token),
+                (None, IDENT) if parts.name.is_none() => parts.name = Some(token),
+                (Some(_), _) if parts.value.is_none() => {
+                    parts.value = match kind {
+                        NUMBER => Some(ParamValue::Number(token)),
+                        IDENT => Some(ParamValue::Name(token)),
+                        _ => None,
+                    };
+                    if parts.value.is_none() {
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+        parts
+    }
+
     /// The parameter's name (before `=`).
     pub fn name(&self) -> Option<SyntaxToken> {
         self.0

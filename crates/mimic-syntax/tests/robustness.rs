@@ -255,3 +255,21 @@ fn parsing_is_deterministic() {
         assert_eq!(parse(&text), parse(&text));
     }
 }
+
+proptest::proptest! {
+    /// `Param::parts` gives what the one-by-one accessors give, on any text.
+    #[test]
+    fn param_parts_agree_with_the_accessors(text in "[<>=,;a-z0-9 .+-]{0,40}") {
+        use mimic_syntax::ast::{AstNode, Param};
+        let source = format!("main {{ x <{text}>; y <in=1, =2, value=a b, c=>; }}");
+        let parse = mimic_syntax::parse(&source);
+        for node in parse.syntax_node().descendants() {
+            if let Some(param) = Param::cast(node) {
+                let parts = param.parts();
+                proptest::prop_assert_eq!(parts.name, param.name());
+                proptest::prop_assert_eq!(parts.eq, param.eq_token());
+                proptest::prop_assert_eq!(parts.value, param.value());
+            }
+        }
+    }
+}
