@@ -50,17 +50,21 @@ class Curve:
 
 
 def frame_times(T, rate=FRAME_RATE):
+    """Frame instants round(k·1e9/rate) in [0, T]; `rate` may be a decimal string."""
+    from fractions import Fraction
+    from math import floor
+    rate = Fraction(str(rate))
     out, k = [], 0
     Tns = round(T * 1e9)
     while True:
-        n = (2 * k * 10 ** 9 + rate) // (2 * rate)     # round(k*1e9/rate), k >= 0
+        n = floor(Fraction(k * 10 ** 9) / rate + Fraction(1, 2))   # k >= 0
         if n > Tns:
             return out
         out.append(n / 1e9)
         k += 1
 
 
-def compare_tracks(a, b, max_diffs=10):
+def compare_tracks(a, b, max_diffs=10, rate=FRAME_RATE):
     diffs = []
     if abs(a['duration'] - b['duration']) > TIME_TOL:
         diffs.append('duration %r != %r' % (a['duration'], b['duration']))
@@ -69,7 +73,7 @@ def compare_tracks(a, b, max_diffs=10):
         diffs.append('parameters differ: only in A %s, only in B %s'
                      % (sorted(pa - pb), sorted(pb - pa)))
     T = min(a['duration'], b['duration'])
-    frames = frame_times(T)
+    frames = frame_times(T, rate)
     for p in sorted(pa & pb):
         ca, cb = Curve(a['tracks'][p]), Curve(b['tracks'][p])
         xs = sorted(set(frames) | set(ca.t) | set(cb.t))

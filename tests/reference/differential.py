@@ -48,17 +48,17 @@ def run_product(cmd, args, timeout):
         return None, 'bad JSON (%s): %s' % (e, p.stdout[:300])
 
 
-def check_program(cmd, path, timeout):
+def check_program(cmd, path, timeout, rate='60'):
     """All differences between product and reference for one program."""
     diffs, outputs = [], {}
-    ref_tracks, ref_timeline = compile_json(path, '60'), timeline_json(path)
+    ref_tracks, ref_timeline = compile_json(path, rate), timeline_json(path)
     outputs['ref.tracks.json'], outputs['ref.timeline.json'] = ref_tracks, ref_timeline
-    got, err = run_product(cmd, ['compile', path, '--rate', '60'], timeout)
+    got, err = run_product(cmd, ['compile', path, '--rate', rate], timeout)
     if got is None:
         diffs.append('compile: ' + err)
     else:
         outputs['product.tracks.json'] = got
-        diffs += ['tracks: ' + d for d in compare.compare_tracks(got, ref_tracks)]
+        diffs += ['tracks: ' + d for d in compare.compare_tracks(got, ref_tracks, rate=rate)]
     got, err = run_product(cmd, ['timeline', path, '--format', 'json'], timeout)
     if got is None:
         diffs.append('timeline: ' + err)
@@ -86,6 +86,7 @@ def main(argv=None):
     ap.add_argument('--seed', default='1')
     ap.add_argument('--keep', help='copy failing programs and outputs to this folder')
     ap.add_argument('--timeout', type=float, default=60)
+    ap.add_argument('--rate', default='60', help='frame rate for both compilers and the comparison')
     args = ap.parse_args(argv)
     cmd = shlex.split(args.mimic)
     if len(cmd) == 1 and not os.path.exists(cmd[0]) and not shutil.which(cmd[0]):
@@ -97,7 +98,7 @@ def main(argv=None):
         paths = gen_programs.generate(args.seed, args.count, tmp)
         for path in paths:
             name = os.path.basename(path)
-            diffs, outputs = check_program(cmd, path, args.timeout)
+            diffs, outputs = check_program(cmd, path, args.timeout, args.rate)
             if diffs:
                 failed += 1
                 print('MISMATCH %s (seed %s)' % (name, args.seed))
