@@ -320,7 +320,7 @@ impl ParamChecker<'_> {
             let Some(name) = ParamName::from_word(word) else {
                 let mut d = Diagnostic::error(
                     Code::UnknownParameter,
-                    token_range(&name_token),
+                    token_range(name_token),
                     format!("unknown parameter `{word}`"),
                 );
                 match did_you_mean(word, PARAM_NAMES.iter().copied()) {

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use mimic_analysis::config::Config;
-use mimic_analysis::{Analysis, Decimal, FsLoader, LineIndex, analyze};
+use mimic_analysis::{Analysis, Decimal, FsLoader, analyze};
 use mimic_syntax::TextRange;
 use mimic_tracks::Options;
 use mimic_tracks::report::rate_of;
@@ -208,9 +208,23 @@ impl Loaded {
         all.iter().any(|d| d.is_error())
     }
 
-    /// The 1-based line of a byte offset.
-    pub fn line_of(&self, offset: u32) -> u32 {
-        LineIndex::new(&self.text).line(offset)
+    /// Compiles the tracks when the analysis has no error, then reports
+    /// every diagnostic; the program and its tracks when nothing is an
+    /// error.
+    pub fn compile_reporting(
+        &self,
+    ) -> Option<(&mimic_analysis::ResolvedProgram, mimic_tracks::Tracks)> {
+        let (tracks, diagnostics) = match (&self.analysis.program, self.analysis.has_errors()) {
+            (Some(program), false) => {
+                mimic_tracks::report::compile_with_diagnostics(program, &self.options)
+            }
+            _ => (None, Vec::new()),
+        };
+        let has_errors = self.report(&diagnostics);
+        match (&self.analysis.program, tracks) {
+            (Some(program), Some(tracks)) if !has_errors => Some((program, tracks)),
+            _ => None,
+        }
     }
 }
 
@@ -230,4 +244,29 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
     file.persist(path)
         .map_err(|e| format!("cannot write `{}`: {}", path.display(), e.error))?;
     Ok(())
+}
+
+/// Writes `bytes` to `path` (atomically) or to standard output.
+pub fn emit_output(path: Option<&std::path::Path>, bytes: &[u8]) -> Exit {
+    use std::io::Write;
+    match path {
+        Some(path) => match write_atomically(path, bytes) {
+            Ok(()) => Exit::Success,
+            Err(message) => {
+                render::emit_plain_error(&message);
+                Exit::Failure
+            }
+        },
+        None => {
+            let mut stdout = std::io::stdout().lock();
+            if stdout
+                .write_all(bytes)
+                .and_then(|()| stdout.flush())
+                .is_err()
+            {
+                return Exit::Failure;
+            }
+            Exit::Success
+        }
+    }
 }

@@ -240,10 +240,11 @@ fn atomic_details(
                 num(f),
                 num(1.0 / f)
             );
-            let elastic = !mimic_analysis::params::names_in(
+            let params = mimic_analysis::params::read_params(
                 node.children().find_map(ast::ParamList::cast).as_ref(),
-            )
-            .contains(&mimic_analysis::params::ParamName::Duration);
+            );
+            let elastic = !mimic_analysis::params::names_in(&params)
+                .contains(&mimic_analysis::params::ParamName::Duration);
             if elastic {
                 out.push_str(" · elastic: spans to the end of its parallel");
             }

@@ -3,8 +3,6 @@
 
 use std::path::PathBuf;
 
-use mimic_tracks::report::compile_with_diagnostics;
-
 use crate::Exit;
 use crate::driver::{CompileArgs, load};
 
@@ -34,13 +32,8 @@ fn check_file(path: &std::path::Path, args: &CompileArgs) -> Exit {
         Err(exit) => return exit,
     };
     // Compiling finds what only the tracks show: clamped values, the limit.
-    let extra = match (&loaded.analysis.program, loaded.analysis.has_errors()) {
-        (Some(program), false) => compile_with_diagnostics(program, &loaded.options).1,
-        _ => Vec::new(),
-    };
-    if loaded.report(&extra) {
-        Exit::Errors
-    } else {
-        Exit::Success
+    match loaded.compile_reporting() {
+        Some(_) => Exit::Success,
+        None => Exit::Errors,
     }
 }

@@ -3,11 +3,9 @@
 use std::path::PathBuf;
 
 use mimic_tracks::output::{Format, write_tracks};
-use mimic_tracks::report::compile_with_diagnostics;
 
 use crate::Exit;
-use crate::driver::{CompileArgs, load, write_atomically};
-use crate::render;
+use crate::driver::{CompileArgs, emit_output, load};
 
 /// The output formats of `mimic compile`.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, Default)]
@@ -45,12 +43,7 @@ pub fn run(args: &Args) -> Exit {
         Ok(loaded) => loaded,
         Err(exit) => return exit,
     };
-    let (tracks, diagnostics) = match (&loaded.analysis.program, loaded.analysis.has_errors()) {
-        (Some(program), false) => compile_with_diagnostics(program, &loaded.options),
-        _ => (None, Vec::new()),
-    };
-    let has_errors = loaded.report(&diagnostics);
-    let Some(tracks) = tracks.filter(|_| !has_errors) else {
+    let Some((_, tracks)) = loaded.compile_reporting() else {
         return Exit::Errors;
     };
     let format = match args.format {
@@ -63,29 +56,4 @@ pub fn run(args: &Args) -> Exit {
         return Exit::Failure;
     }
     emit_output(args.output.as_deref(), &bytes)
-}
-
-/// Writes `bytes` to `path` (atomically) or to standard output.
-pub fn emit_output(path: Option<&std::path::Path>, bytes: &[u8]) -> Exit {
-    use std::io::Write;
-    match path {
-        Some(path) => match write_atomically(path, bytes) {
-            Ok(()) => Exit::Success,
-            Err(message) => {
-                render::emit_plain_error(&message);
-                Exit::Failure
-            }
-        },
-        None => {
-            let mut stdout = std::io::stdout().lock();
-            if stdout
-                .write_all(bytes)
-                .and_then(|()| stdout.flush())
-                .is_err()
-            {
-                return Exit::Failure;
-            }
-            Exit::Success
-        }
-    }
 }

@@ -3,11 +3,9 @@
 use std::path::PathBuf;
 
 use mimic_tracks::plot::render_svg;
-use mimic_tracks::report::compile_with_diagnostics;
 
 use crate::Exit;
-use crate::cmd::compile::emit_output;
-use crate::driver::{CompileArgs, load};
+use crate::driver::{CompileArgs, emit_output, load};
 use crate::render;
 
 /// Plot the tracks as SVG, like the paper's Figure 1.
@@ -33,13 +31,7 @@ pub fn run(args: &Args) -> Exit {
         Ok(loaded) => loaded,
         Err(exit) => return exit,
     };
-    let (tracks, diagnostics) = match (&loaded.analysis.program, loaded.analysis.has_errors()) {
-        (Some(program), false) => compile_with_diagnostics(program, &loaded.options),
-        _ => (None, Vec::new()),
-    };
-    let has_errors = loaded.report(&diagnostics);
-    let (Some(program), Some(tracks)) = (&loaded.analysis.program, tracks.filter(|_| !has_errors))
-    else {
+    let Some((program, tracks)) = loaded.compile_reporting() else {
         return Exit::Errors;
     };
     match render_svg(program, &tracks, args.contributions) {

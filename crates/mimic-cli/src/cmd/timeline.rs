@@ -5,8 +5,7 @@ use std::path::PathBuf;
 use mimic_tracks::output::{write_timeline_json, write_timeline_text};
 
 use crate::Exit;
-use crate::cmd::compile::emit_output;
-use crate::driver::{CompileArgs, load};
+use crate::driver::{CompileArgs, emit_output, load};
 
 /// The output formats of `mimic timeline`.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, Default)]
