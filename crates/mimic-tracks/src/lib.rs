@@ -113,9 +113,14 @@ impl fmt::Display for TracksError {
                 limit,
             } => {
                 let about = if *exact { "" } else { "about " };
+                let count = if *count < 1e15 {
+                    format!("{count:.0}")
+                } else {
+                    format!("{count:.1e}")
+                };
                 write!(
                     f,
-                    "the output needs {about}{count:.0} samples, more than the limit of {limit}; \
+                    "the output needs {about}{count} samples, more than the limit of {limit}; \
                      lower the rate or the frequencies, or raise the limit with --max-samples"
                 )
             }
