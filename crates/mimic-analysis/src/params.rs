@@ -1,9 +1,10 @@
 //! Action parameters `< ... >`: what each name means, where it may stand,
 //! and the checks of spec section 3.
 
-use mimic_syntax::ast::{ParamList, ParamParts, ParamValue};
+use mimic_syntax::SyntaxNode;
+use mimic_syntax::ast::{ParamList, ParamParts, ParamToken};
 use mimic_syntax::number::Decimal;
-use mimic_syntax::{SyntaxNode, SyntaxToken};
+use mimic_syntax::{SyntaxKind, TextRange};
 
 use crate::config::Config;
 use crate::diagnostic::{Code, Diagnostic};
@@ -260,10 +261,7 @@ pub struct Params {
 
 /// The parameters of a list, each read in one pass.
 pub fn read_params(list: Option<&ParamList>) -> Vec<ParamParts> {
-    list.into_iter()
-        .flat_map(|l| l.params())
-        .map(|p| p.parts())
-        .collect()
+    list.map(ParamList::parts).unwrap_or_default()
 }
 
 /// The names present in a parameter list (valid names only).
@@ -274,8 +272,7 @@ pub fn names_in(params: &[ParamParts]) -> Vec<ParamName> {
         .collect()
 }
 
-fn token_range(token: &SyntaxToken) -> (u32, u32) {
-    let r = token.text_range();
+fn text_range(r: TextRange) -> (u32, u32) {
     (r.start().into(), r.end().into())
 }
 
@@ -320,7 +317,7 @@ impl ParamChecker<'_> {
             let Some(name) = ParamName::from_word(word) else {
                 let mut d = Diagnostic::error(
                     Code::UnknownParameter,
-                    token_range(name_token),
+                    text_range(name_token.range),
                     format!("unknown parameter `{word}`"),
                 );
                 match did_you_mean(word, PARAM_NAMES.iter().copied()) {
@@ -421,8 +418,8 @@ impl ParamChecker<'_> {
         range: (u32, u32),
         params: &mut Params,
     ) -> bool {
-        let value = param.value.clone();
-        match (name.value_rule(), &value, &param.eq) {
+        let value = param.value.as_ref();
+        match (name.value_rule(), value, param.eq) {
             (ValueRule::Required, None, None) => {
                 self.report(
                     Diagnostic::error(Code::NeedsValue, range, format!("`{word}` needs a value"))
@@ -450,7 +447,7 @@ impl ParamChecker<'_> {
             ParamName::Blend(blend) => params.blend = Some(blend),
             ParamName::Connect => params.connect = true,
             ParamName::Left | ParamName::Right => {
-                let d = match &value {
+                let d = match value {
                     Some(v) => match self.number(v).and_then(|n| self.time(&n, word)) {
                         Some(d) => d,
                         None => return false,
@@ -464,7 +461,7 @@ impl ParamChecker<'_> {
                 };
             }
             ParamName::In | ParamName::Hold | ParamName::Out | ParamName::Duration => {
-                let Some(n) = value.as_ref().and_then(|v| self.number(v)) else {
+                let Some(n) = value.and_then(|v| self.number(v)) else {
                     return false;
                 };
                 if n.decimal.is_negative() {
@@ -487,7 +484,7 @@ impl ParamChecker<'_> {
                 *slot = Some(d);
             }
             ParamName::Freq | ParamName::Period => {
-                let Some(n) = value.as_ref().and_then(|v| self.number(v)) else {
+                let Some(n) = value.and_then(|v| self.number(v)) else {
                     return false;
                 };
                 if n.decimal.is_negative() || n.decimal.is_zero() {
@@ -519,7 +516,7 @@ impl ParamChecker<'_> {
                 params.frequency = Some(ratio);
             }
             ParamName::Value | ParamName::Min | ParamName::Max => {
-                let Some(n) = value.as_ref().and_then(|v| self.number(v)) else {
+                let Some(n) = value.and_then(|v| self.number(v)) else {
                     return false;
                 };
                 let v = n.decimal.to_f64();
@@ -543,36 +540,33 @@ impl ParamChecker<'_> {
     }
 
     /// The number a value stands for: a NUMBER or a known constant.
-    fn number(&mut self, value: &ParamValue) -> Option<Number> {
-        let token = value.token();
-        let range = token_range(token);
-        match value {
+    fn number(&mut self, value: &ParamToken) -> Option<Number> {
+        let range = text_range(value.range);
+        let text = value.text();
+        if value.kind == SyntaxKind::NUMBER {
             // The lexer only makes NUMBER tokens of the spec's form.
-            ParamValue::Number(t) => {
-                Decimal::parse(t.text()).map(|decimal| Number { decimal, range })
-            }
-            ParamValue::Name(t) => match self.config.constants.get(t.text()) {
-                Some(decimal) => Some(Number {
-                    decimal: decimal.clone(),
+            return Decimal::parse(text).map(|decimal| Number { decimal, range });
+        }
+        match self.config.constants.get(text) {
+            Some(decimal) => Some(Number {
+                decimal: decimal.clone(),
+                range,
+            }),
+            None => {
+                let mut d = Diagnostic::error(
+                    Code::UnknownConstant,
                     range,
-                }),
-                None => {
-                    let mut d = Diagnostic::error(
-                        Code::UnknownConstant,
-                        range,
-                        format!("unknown constant `{}`", t.text()),
-                    );
-                    d = match did_you_mean(t.text(), self.config.constants.keys().map(|k| &**k)) {
-                        Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                        None => d.with_help(format!(
-                            "define it with `--define {}=NUMBER` or under `[constants]` in mimic.toml",
-                            t.text()
-                        )),
-                    };
-                    self.report(d);
-                    None
-                }
-            },
+                    format!("unknown constant `{text}`"),
+                );
+                d = match did_you_mean(text, self.config.constants.keys().map(|k| &**k)) {
+                    Some(s) => d.with_help(format!("did you mean `{s}`?")),
+                    None => d.with_help(format!(
+                        "define it with `--define {text}=NUMBER` or under `[constants]` in mimic.toml"
+                    )),
+                };
+                self.report(d);
+                None
+            }
         }
     }
 

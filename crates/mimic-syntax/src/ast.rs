@@ -443,57 +443,95 @@ impl ParamValue {
     }
 }
 
+/// A token of a parameter, read from the green tree without allocating.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ParamToken {
+    /// `IDENT` or `NUMBER`.
+    pub kind: SyntaxKind,
+    /// The token itself (shared, not copied).
+    pub green: rowan::GreenToken,
+    /// Where it stands in the file.
+    pub range: rowan::TextRange,
+}
+
+impl ParamToken {
+    /// The token's text.
+    pub fn text(&self) -> &str {
+        self.green.text()
+    }
+}
+
 /// The pieces of one parameter, read in a single pass over its tokens.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ParamParts {
     /// The parameter's name (before `=`).
-    pub name: Option<SyntaxToken>,
-    /// The `=` token.
-    pub eq: Option<SyntaxToken>,
-    /// The value after `=`.
-    pub value: Option<ParamValue>,
+    pub name: Option<ParamToken>,
+    /// The range of the `=` token.
+    pub eq: Option<rowan::TextRange>,
+    /// The value after `=`: a `NUMBER` or an `IDENT` (a constant).
+    pub value: Option<ParamToken>,
     /// The parameter's text range.
     pub range: rowan::TextRange,
 }
 
-impl Param {
-    /// Name, `=` and value at once (what [`Param::name`], [`Param::eq_token`]
-    /// and [`Param::value`] give one by one).
-    pub fn parts(&self) -> ParamParts {
-        let mut parts = ParamParts {
-            name: None,
-            eq: None,
-            value: None,
-            range: self.0.text_range(),
-        };
-        for token in self
-            .0
-            .children_with_tokens()
-            .filter_map(|it| it.into_token())
-        {
-            let kind = token.kind();
-            if kind.is_trivia() || kind == ERROR_TOKEN {
-                continue;
+impl ParamList {
+    /// Every parameter's name, `=` and value, read straight from the green
+    /// tree: what [`Param::name`], [`Param::eq_token`] and [`Param::value`]
+    /// give one by one, without allocating a cursor per token.
+    pub fn parts(&self) -> Vec<ParamParts> {
+        let mut out = Vec::new();
+        let mut offset = self.0.text_range().start();
+        for child in self.0.green().children() {
+            let len = child.text_len();
+            if let rowan::NodeOrToken::Node(node) = child
+                && SyntaxKind::from_raw(node.kind().0) == Some(PARAM)
+            {
+                out.push(param_parts(node, offset));
             }
-            match (&parts.eq, kind) {
-                (None, EQ) => parts.eq = Some(token),
-                (None, IDENT) if parts.name.is_none() => parts.name = Some(token),
-                (Some(_), _) if parts.value.is_none() => {
-                    parts.value = match kind {
-                        NUMBER => Some(ParamValue::Number(token)),
-                        IDENT => Some(ParamValue::Name(token)),
-                        _ => None,
-                    };
-                    if parts.value.is_none() {
-                        break;
-                    }
-                }
-                _ => {}
-            }
+            offset += len;
         }
-        parts
+        out
     }
+}
 
+fn param_parts(node: &rowan::GreenNodeData, start: rowan::TextSize) -> ParamParts {
+    let mut parts = ParamParts {
+        name: None,
+        eq: None,
+        value: None,
+        range: rowan::TextRange::at(start, node.text_len()),
+    };
+    let mut offset = start;
+    for child in node.children() {
+        let len = child.text_len();
+        let range = rowan::TextRange::at(offset, len);
+        offset += len;
+        let rowan::NodeOrToken::Token(token) = child else {
+            continue;
+        };
+        let Some(kind) = SyntaxKind::from_raw(token.kind().0) else {
+            continue;
+        };
+        if kind.is_trivia() || kind == ERROR_TOKEN {
+            continue;
+        }
+        let param_token = || ParamToken {
+            kind,
+            green: token.to_owned(),
+            range,
+        };
+        match (parts.eq, kind) {
+            (None, EQ) => parts.eq = Some(range),
+            (None, IDENT) if parts.name.is_none() => parts.name = Some(param_token()),
+            (Some(_), NUMBER | IDENT) if parts.value.is_none() => parts.value = Some(param_token()),
+            (Some(_), _) if parts.value.is_none() => break,
+            _ => {}
+        }
+    }
+    parts
+}
+
+impl Param {
     /// The parameter's name (before `=`).
     pub fn name(&self) -> Option<SyntaxToken> {
         self.0

@@ -257,18 +257,25 @@ fn parsing_is_deterministic() {
 }
 
 proptest::proptest! {
-    /// `Param::parts` gives what the one-by-one accessors give, on any text.
+    /// `ParamList::parts` gives what the one-by-one accessors give, on any text.
     #[test]
     fn param_parts_agree_with_the_accessors(text in "[<>=,;a-z0-9 .+-]{0,40}") {
-        use mimic_syntax::ast::{AstNode, Param};
+        use mimic_syntax::ast::{AstNode, ParamList};
         let source = format!("main {{ x <{text}>; y <in=1, =2, value=a b, c=>; }}");
         let parse = mimic_syntax::parse(&source);
         for node in parse.syntax_node().descendants() {
-            if let Some(param) = Param::cast(node) {
-                let parts = param.parts();
-                proptest::prop_assert_eq!(parts.name, param.name());
-                proptest::prop_assert_eq!(parts.eq, param.eq_token());
-                proptest::prop_assert_eq!(parts.value, param.value());
+            if let Some(list) = ParamList::cast(node) {
+                let parts = list.parts();
+                let params: Vec<_> = list.params().collect();
+                proptest::prop_assert_eq!(parts.len(), params.len());
+                for (parts, param) in parts.iter().zip(&params) {
+                    let name = param.name().map(|t| (t.text().to_string(), t.text_range()));
+                    proptest::prop_assert_eq!(parts.name.as_ref().map(|t| (t.text().to_string(), t.range)), name);
+                    proptest::prop_assert_eq!(parts.eq, param.eq_token().map(|t| t.text_range()));
+                    let value = param.value().map(|v| (v.token().kind(), v.token().text().to_string(), v.token().text_range()));
+                    proptest::prop_assert_eq!(parts.value.as_ref().map(|t| (t.kind, t.text().to_string(), t.range)), value);
+                    proptest::prop_assert_eq!(parts.range, param.syntax().text_range());
+                }
             }
         }
     }
