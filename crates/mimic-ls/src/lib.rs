@@ -64,11 +64,18 @@ pub fn parse_args(args: &[String]) -> Result<Cli, String> {
     Ok(cli)
 }
 
+/// Stack size of the runtime's threads, which parse and analyse.
+pub const WORKER_STACK_SIZE: usize = 32 << 20;
+
 /// Serves LSP over stdin/stdout until `exit` (or the end of input). Exit
 /// code 0 after `shutdown`, 1 without.
 pub fn run_stdio() -> ExitCode {
     let runtime = match tokio::runtime::Builder::new_multi_thread()
         .enable_all()
+        // Analysis recurses once per nesting level (bounded by the parser's
+        // and the expansion's limits); give every worker room for the
+        // deepest program even in a debug build.
+        .thread_stack_size(WORKER_STACK_SIZE)
         .build()
     {
         Ok(rt) => rt,

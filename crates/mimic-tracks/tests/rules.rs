@@ -417,3 +417,43 @@ fn sample_limit_refuses_with_the_count() {
         Err(TracksError::TooManySamples { exact: false, .. })
     ));
 }
+
+// ---- Limits ----------------------------------------------------------------
+
+/// Analyses and compiles `text` on a thread with a 16 MiB stack, half of
+/// what the language server's workers have; the number of tracks.
+fn tracks_on_small_stack(text: String) -> Option<usize> {
+    let handle = std::thread::Builder::new()
+        .stack_size(16 << 20)
+        .spawn(move || {
+            let analysis = analyze_with(&text, &Default::default());
+            let program = analysis.program?;
+            Some(compile(&program, &Options::default()).ok()?.tracks.len())
+        })
+        .unwrap();
+    handle.join().expect("no stack overflow")
+}
+
+#[test]
+fn the_deepest_nesting_fits_in_a_small_stack() {
+    let depth = mimic_syntax::MAX_NESTING as usize - 1;
+    let text = format!(
+        "main {}x <hold=1,value=1>; {}",
+        "{ ".repeat(depth),
+        "} ".repeat(depth)
+    );
+    assert_eq!(tracks_on_small_stack(text), Some(1));
+}
+
+#[test]
+fn the_deepest_expansion_fits_in_a_small_stack() {
+    // A chain of macros, each a group around the next: just inside the
+    // expansion depth limit.
+    let chain = mimic_analysis::timing::MAX_DEPTH as usize / 2 - 2;
+    let mut text = String::from("def m0 { x <hold=1,value=1>; }\n");
+    for i in 1..chain {
+        text += &format!("def m{i} {{ m{}; }}\n", i - 1);
+    }
+    text += &format!("main {{ m{}; }}\n", chain - 1);
+    assert_eq!(tracks_on_small_stack(text), Some(1));
+}
