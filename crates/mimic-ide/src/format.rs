@@ -326,31 +326,10 @@ impl Printer {
             .collect()
     }
 
-    /// A definition or `main`.
+    /// A definition or `main`: laid out like an action (keyword, name or
+    /// parameters, then a group).
     fn item(&mut self, item: &SyntaxNode) {
-        let mut sep = Sep::Item;
-        for element in item.children_with_tokens() {
-            match element {
-                SyntaxElement::Token(t) if t.kind().is_trivia() => {}
-                SyntaxElement::Token(t) => {
-                    let this = if t.kind() == SEMICOLON {
-                        Sep::None
-                    } else {
-                        sep
-                    };
-                    self.token(&t, this);
-                    sep = Sep::Space;
-                }
-                SyntaxElement::Node(n) => {
-                    match n.kind() {
-                        PARAM_LIST => self.param_list(&n, sep),
-                        SEQUENCE | PARALLEL => self.group(&n, sep),
-                        _ => self.verbatim(&n, sep),
-                    }
-                    sep = Sep::Space;
-                }
-            }
-        }
+        self.action(item);
     }
 
     /// Tokens of an unexpected node, space-separated (not reached for
@@ -394,7 +373,8 @@ impl Printer {
         }
     }
 
-    /// One action of a group.
+    /// One action of a group (also a definition or `main`): its tokens on
+    /// one line, its parameter list, keyframes or group laid out in turn.
     fn action(&mut self, action: &SyntaxNode) {
         let mut sep = Sep::Item;
         for element in action.children_with_tokens() {
