@@ -4,6 +4,7 @@
 //! line; blank lines allowed; an empty file is an expression of no
 //! parameters. Each line sets the level of one parameter.
 
+use mimic_syntax::is_ident;
 use mimic_syntax::number::Decimal;
 
 use crate::diagnostic::{Code, Diagnostic};
@@ -26,12 +27,6 @@ pub struct ExpressionFile {
     pub levels: Vec<Level>,
     /// Problems, with ranges in the expression file.
     pub diagnostics: Vec<Diagnostic>,
-}
-
-fn is_ident(word: &str) -> bool {
-    let mut chars = word.chars();
-    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
 /// The byte offset where a comment starts on `line`, if any.

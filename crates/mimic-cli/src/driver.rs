@@ -2,6 +2,7 @@
 //! project configuration, apply the command-line overrides, parse, analyse,
 //! and report diagnostics.
 
+use mimic_syntax::is_ident;
 use std::path::{Path, PathBuf};
 
 use mimic_analysis::config::Config;
@@ -52,12 +53,6 @@ pub struct Loaded {
 fn usage(message: String) -> Exit {
     render::emit_plain_error(&message);
     Exit::Failure
-}
-
-fn is_ident(s: &str) -> bool {
-    let mut chars = s.chars();
-    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
 /// Applies the command-line overrides to `config` and `options`.

@@ -1,6 +1,7 @@
 //! Small helpers shared by the features: ranges, tokens at offsets, times.
 
 use mimic_analysis::{EntryKind, ResolvedProgram, Time, TimelineEntry};
+pub(crate) use mimic_syntax::is_ident;
 
 use crate::index::TimelineIndex;
 use mimic_syntax::SyntaxKind::{self, *};
@@ -110,13 +111,6 @@ pub(crate) fn token_before(root: &SyntaxNode, offset: u32) -> Option<SyntaxToken
         }
         token = token.prev_token()?;
     }
-}
-
-/// Whether `name` is an IDENT of spec 1 and not a keyword.
-pub(crate) fn is_ident(name: &str) -> bool {
-    let mut chars = name.chars();
-    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
 /// Whether `name` is a keyword.

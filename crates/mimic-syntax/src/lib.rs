@@ -163,3 +163,11 @@ pub fn parse(text: &str) -> Parse {
         errors: errors.into(),
     }
 }
+
+/// Whether `text` has the form of an IDENT of spec §1,
+/// `[A-Za-z_][A-Za-z0-9_]*` (keywords included).
+pub fn is_ident(text: &str) -> bool {
+    let mut chars = text.chars();
+    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
