@@ -179,6 +179,28 @@ impl Instants {
     }
 }
 
+/// An upper bound of the number of sample instants of the track of
+/// `actions`, computed without generating any: enough to know that most
+/// outputs are within the sample limit.
+pub fn upper_bound(actions: &[&AtomicAction], duration: Time, rate: Ratio) -> f64 {
+    let frames = rate.steps_within(duration, 1) + 2.0;
+    let per_action: f64 = actions
+        .iter()
+        .map(|action| match &action.curve {
+            Curve::Oscillation { frequency, .. } => {
+                let span = action
+                    .end
+                    .min(duration)
+                    .saturating_sub(action.start.max(Time::ZERO));
+                4.0 + frequency.steps_within(span.max(Time::ZERO), 2) + 2.0
+            }
+            Curve::Keyframes { times, .. } => 4.0 + times.len() as f64,
+            Curve::Fade { .. } => 6.0,
+        })
+        .sum();
+    2.0 + frames + per_action
+}
+
 /// Every frame `round(k·10⁹/R)` in `[0, T]`.
 pub fn frames(duration: Time, rate: Ratio) -> Vec<Time> {
     let mut out = Vec::new();
@@ -333,6 +355,16 @@ mod tests {
             breaks,
             vec![Time::ZERO, Time::from_secs(2), Time::from_secs(3)]
         );
+    }
+
+    #[test]
+    fn the_upper_bound_bounds_the_count() {
+        let osc = oscillation(-1, 2, Ratio::new(2, 3).unwrap());
+        let rate = Ratio::new(7, 2).unwrap();
+        let duration = Time::from_secs(3);
+        let count = Instants::new([&osc], duration, rate).count() as f64;
+        let bound = upper_bound(&[&osc], duration, rate);
+        assert!(count <= bound && bound <= count + 12.0, "{count} {bound}");
     }
 
     #[test]

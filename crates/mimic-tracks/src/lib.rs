@@ -147,25 +147,30 @@ pub fn compile(program: &ResolvedProgram, options: &Options) -> Result<Tracks, T
     for (i, action) in program.actions.iter().enumerate() {
         members.entry(&action.parameter).or_default().push(i);
     }
-    let lazy: Vec<Instants> = members
+    let track_actions: Vec<Vec<&AtomicAction>> = members
         .values()
-        .map(|ids| {
-            Instants::new(
-                ids.iter().map(|&i| &program.actions[i]),
-                duration,
-                options.rate,
-            )
-        })
+        .map(|ids| ids.iter().map(|&i| &program.actions[i]).collect())
         .collect();
-    check_sample_count(&lazy, options.max_samples)?;
-    drop(lazy);
+    let bound: f64 = track_actions
+        .iter()
+        .map(|actions| instants::upper_bound(actions, duration, options.rate))
+        .sum();
+    if bound > options.max_samples as f64 {
+        let lazy: Vec<Instants> = track_actions
+            .iter()
+            .map(|actions| Instants::new(actions.iter().copied(), duration, options.rate))
+            .collect();
+        check_sample_count(&lazy, options.max_samples)?;
+    }
     let frames = instants::frames(duration, options.rate);
 
     let mut tracks = BTreeMap::new();
     let mut clamped = Vec::new();
-    for (name, ids) in members {
+    for ((name, ids), actions) in members.into_iter().zip(track_actions) {
         let info = program.parameters.get(name).copied().unwrap_or_default();
-        let actions: Vec<&AtomicAction> = ids.iter().map(|&i| &program.actions[i]).collect();
+        // Clamping bends a linear blend, so ranged parameters keep every
+        // frame; so does a negative tolerance ("no thinning").
+        let skippable = info.min.is_none() && info.max.is_none() && options.tolerance >= 0.0;
         let mut sweep = Sweep::new(&program.actions, &ids, info.rest);
         let mut clamp = Clamp::new(name, info.min, info.max);
         let mut samples = Vec::new();
@@ -173,9 +178,6 @@ pub fn compile(program: &ResolvedProgram, options: &Options) -> Result<Tracks, T
             // Between breakpoints and wave corners a blend of linear pieces
             // is linear, so its frames would all be thinned away: skipping
             // them leaves the output within the tolerance at every frame.
-            // (Clamping bends a linear blend, so ranged parameters keep them;
-            // a negative tolerance, "no thinning", keeps every frame.)
-            let skippable = info.min.is_none() && info.max.is_none() && options.tolerance >= 0.0;
             if kind == InstantKind::Frame && skippable && sweep.is_linear_at(t) {
                 continue;
             }
