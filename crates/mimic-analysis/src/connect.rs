@@ -9,7 +9,7 @@
 
 use std::collections::HashMap;
 
-use crate::diagnostic::{Code, Diagnostic};
+use crate::diagnostic::{Code, NodeDiagnostic};
 use crate::resolved::{Curve, Name, ResolvedProgram};
 use crate::time::Time;
 
@@ -18,8 +18,8 @@ use crate::time::Time;
 pub fn resolve_levels(
     program: &mut ResolvedProgram,
     rest_of: &dyn Fn(&str) -> f64,
-    diagnostics: &mut Vec<Diagnostic>,
-) {
+) -> Vec<NodeDiagnostic> {
+    let mut diagnostics = Vec::new();
     let mut by_parameter: HashMap<Name, Vec<usize>> = HashMap::new();
     for (i, action) in program.actions.iter().enumerate() {
         if action.duration() > Time::ZERO {
@@ -58,9 +58,9 @@ pub fn resolve_levels(
             None => {
                 let entry = &program.timeline[action.entry];
                 diagnostics.push(
-                    Diagnostic::new(
+                    NodeDiagnostic::new(
                         Code::ConnectWithoutNext,
-                        entry.range,
+                        entry.source,
                         format!(
                             "`connect` finds no later action on `{}`, so this fade returns to rest",
                             action.parameter
@@ -102,4 +102,5 @@ pub fn resolve_levels(
             }
         };
     }
+    diagnostics
 }

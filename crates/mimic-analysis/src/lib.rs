@@ -6,11 +6,23 @@
 //! timeline of every action and group and the atomic actions, ready for
 //! evaluation. Every well-formed part of a broken program still gets its
 //! names, checks and times.
+//!
+//! The semantics are position-free: each item (a definition or `main`) is
+//! lowered on its own tree ([`lower`]) and laid out on its own ([`layout`]);
+//! timeline entries and definitions name nodes and items, and the
+//! [`SourceMap`] tells where they are in the text. The stages are plain
+//! functions that [`analyze`] composes for the batch tools and the editor's
+//! database memoises item by item ([`assemble`]).
 
+pub mod anchor;
+pub mod assemble;
+pub mod body;
 pub mod config;
 pub mod connect;
 pub mod diagnostic;
 pub mod files;
+pub mod item;
+pub mod layout;
 pub mod lines;
 pub mod lower;
 pub mod names;
@@ -18,27 +30,32 @@ pub mod overrides;
 pub mod params;
 pub mod ratio;
 pub mod resolved;
+pub mod source_map;
 pub mod time;
 pub mod timing;
+pub mod vocabulary;
 pub mod xpr;
 
 use std::sync::Arc;
 
 use mimic_syntax::Parse;
-use mimic_syntax::ast;
 
+pub use anchor::TokenTable;
 pub use config::Config;
-pub use diagnostic::{Code, Diagnostic, Related, Severity};
+pub use diagnostic::{Code, Diagnostic, Fix, NodeDiagnostic, ParamFill, Related, Severity};
 pub use files::{FsLoader, LoadError, ProfileLoader, ProjectLoader, ReadError, ReadPolicy};
+pub use item::{Item, ItemId, ItemKey, ItemKind, ItemTree};
 pub use lines::LineIndex;
+pub use lower::{ItemBody, ItemSourceMap, LoweredItem, NodeId};
 pub use mimic_syntax::number::Decimal;
-pub use names::{DefKind, Definition, Definitions, Use};
+pub use names::{DefId, Definition, Definitions, NameTable, Use, UseGraph};
 pub use overrides::{OverrideError, Overrides, Setting};
 pub use ratio::Ratio;
 pub use resolved::{
     AtomicAction, Blend, Curve, EntryKind, Name, ParameterInfo, ResolvedProgram, Shape,
     TimelineEntry,
 };
+pub use source_map::{ItemPlace, SourceMap, SourceRef};
 pub use time::Time;
 pub use xpr::{ExpressionFile, parse_expression_file};
 
@@ -66,18 +83,29 @@ pub struct Analysis {
     pub diagnostics: Vec<Diagnostic>,
     /// The resolved program, when `main` has a group that can be timed.
     pub program: Option<ResolvedProgram>,
+    /// The items (definitions and `main`).
+    pub items: ItemTree,
+    /// Each item's body, by item.
+    pub bodies: Vec<Arc<ItemBody>>,
     /// The definitions.
     pub definitions: Definitions,
     /// Every use of a definition as an action name.
     pub uses: Vec<Use>,
     /// The expression files read, with their own diagnostics.
     pub expression_files: Vec<(String, ExpressionFile)>,
+    /// Where the items, nodes and entries are in the text.
+    pub source_map: SourceMap,
 }
 
 impl Analysis {
     /// Whether any diagnostic is an error.
     pub fn has_errors(&self) -> bool {
         self.diagnostics.iter().any(Diagnostic::is_error)
+    }
+
+    /// The byte range of the text a timeline entry comes from.
+    pub fn entry_range(&self, entry: &TimelineEntry) -> (u32, u32) {
+        self.source_map.entry_range(entry)
     }
 }
 
@@ -88,100 +116,66 @@ pub fn analyze(
     config: &Config,
     loader: &dyn ExpressionLoader,
 ) -> Analysis {
-    let mut diagnostics: Vec<Diagnostic> = parse.errors().iter().map(Diagnostic::from).collect();
-    let file = parse.tree();
-    let lines = LineIndex::new(text);
-    let mut expression_files = Vec::new();
-    let is_profile_parameter = |name: &str| config.parameters.contains_key(name);
-    let mut load = |x: &ast::XprDef, diagnostics: &mut Vec<Diagnostic>| {
-        load_expression(x, config, loader, diagnostics, &mut expression_files)
+    let items = ItemTree::new(&parse.syntax_node());
+    let names = NameTable::new(&items);
+    let cx = lower::LowerContext {
+        config,
+        names: &names,
+        loader,
     };
-    let definitions =
-        names::collect_definitions(&file, &is_profile_parameter, &mut load, &mut diagnostics);
-    let lowered = lower::Lowerer::new(config, &definitions, &mut diagnostics).lower_file(&file);
-    let on_cycle = names::check_uses(&definitions, &lowered.uses, &mut diagnostics);
-    let levels_of = |def: usize| match &definitions.list[def].kind {
-        DefKind::Expression { levels, .. } => levels
-            .iter()
-            .map(|l| (Name::from(l.parameter.as_str()), l.level))
-            .collect(),
-        DefKind::Macro { .. } => Vec::new(),
-    };
-    let mut program =
-        timing::Resolver::new(&lowered, &definitions, &on_cycle, &lines, &mut diagnostics)
-            .resolve(&levels_of);
-    if let Some(program) = &mut program {
-        connect::resolve_levels(
-            program,
-            &|p| config.parameter_info(p).rest,
-            &mut diagnostics,
-        );
-        for action in &program.actions {
-            program
-                .parameters
-                .entry(action.parameter.clone())
-                .or_insert_with(|| config.parameter_info(&action.parameter));
-        }
+    let mut places = Vec::with_capacity(items.len());
+    let mut lowered = Vec::with_capacity(items.len());
+    for (_, item) in items.iter() {
+        let tokens = TokenTable::new(&item.green);
+        let result = lower::lower_item(&item.syntax(), item.kind(), &tokens, &cx);
+        places.push(ItemPlace {
+            offset: item.offset,
+            tokens: Arc::new(tokens),
+            map: Arc::clone(&result.source_map),
+        });
+        lowered.push(result);
     }
-    diagnostics.sort_by_key(|d| d.range);
+    let source_map = SourceMap::new(places);
+    let definitions = Definitions::new(&items);
+    let bodies: Vec<&ItemBody> = lowered.iter().map(|l| &*l.body).collect();
+    let uses = names::collect_uses(items.main(), &definitions, &|item| {
+        bodies[item::item_index(item)]
+    });
+    let graph = UseGraph::new(&definitions, &uses);
+    let layouts = assemble::layout_items(&items, &bodies, &definitions, &graph);
+    let units: Vec<timing::Unit<'_>> = bodies
+        .iter()
+        .zip(&layouts)
+        .map(|(body, layout)| timing::Unit { body, layout })
+        .collect();
+    let timed = assemble::resolve_program(items.main(), &units, &definitions, config);
+    let lowered_refs: Vec<&LoweredItem> = lowered.iter().collect();
+    let layout_refs: Vec<&layout::ItemLayout> = layouts.iter().collect();
+    let diagnostics = assemble::diagnostics(&assemble::Stages {
+        text,
+        syntax_errors: parse.errors(),
+        items: &items,
+        lowered: &lowered_refs,
+        layouts: &layout_refs,
+        definitions: &definitions,
+        uses: &uses,
+        graph: &graph,
+        timed: &timed,
+        source_map: &source_map,
+        config,
+    });
+    let expression_files = lowered
+        .iter()
+        .filter_map(|l| l.expression_file.clone())
+        .collect();
     Analysis {
         diagnostics,
-        program,
+        program: timed.program,
+        bodies: lowered.iter().map(|l| Arc::clone(&l.body)).collect(),
+        items,
         definitions,
-        uses: lowered.uses,
+        uses,
         expression_files,
+        source_map,
     }
-}
-
-/// Reads the expression file of `defxpr`, reporting problems at it.
-fn load_expression(
-    x: &ast::XprDef,
-    config: &Config,
-    loader: &dyn ExpressionLoader,
-    diagnostics: &mut Vec<Diagnostic>,
-    files: &mut Vec<(String, ExpressionFile)>,
-) -> Vec<xpr::Level> {
-    let (Some(path), Some(token)) = (x.path(), x.file()) else {
-        return Vec::new();
-    };
-    let r = token.text_range();
-    let range = (r.start().into(), r.end().into());
-    let text = match loader.load(&path) {
-        Ok(text) => text,
-        Err(why) => {
-            diagnostics.push(
-                Diagnostic::error(
-                    why.code,
-                    range,
-                    format!("cannot read `{path}`: {}", why.reason),
-                )
-                .with_help(why.help()),
-            );
-            return Vec::new();
-        }
-    };
-    let file = parse_expression_file(&text, &|name| config.is_parameter(name));
-    if let Some(first) = file.diagnostics.first() {
-        let line = LineIndex::new(&text).line(first.range.0);
-        let mut d = Diagnostic::error(
-            Code::XprHasErrors,
-            range,
-            format!(
-                "`{path}` has {} error(s); line {line}: {}",
-                file.diagnostics.len(),
-                first.message
-            ),
-        );
-        for problem in &file.diagnostics {
-            d.related.push(Related {
-                file: Some(path.clone()),
-                range: problem.range,
-                message: problem.message.clone(),
-            });
-        }
-        diagnostics.push(d);
-    }
-    let levels = file.levels.clone();
-    files.push((path, file));
-    levels
 }

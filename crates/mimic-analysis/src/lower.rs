@@ -1,189 +1,205 @@
-//! Lowering: the syntax tree of `main` and of every definition becomes a tree
-//! of checked actions, names resolved and parameters read (spec 3, 4, 6.4).
-//! Each syntax node is lowered and checked once, however often a macro is
-//! expanded later.
+//! Lowering: the tree of one item (a definition or `main`) becomes its
+//! checked, position-free body, names resolved and parameters read (spec
+//! 3, 4, 6.4), beside an [`ItemSourceMap`] that tells where each node came
+//! from. Every position in the result is an anchor ([`crate::anchor`]), so
+//! an item whose code did not change lowers to an equal result, whatever
+//! happened to whitespace, comments or other items.
 
-use mimic_syntax::SyntaxToken;
+use std::sync::Arc;
+
 use mimic_syntax::ast::{self, AstNode};
-use mimic_syntax::number::Decimal;
+use mimic_syntax::{SyntaxKind, SyntaxNode, SyntaxToken};
 
+use crate::ExpressionLoader;
+use crate::anchor::{Anchor, TokenTable};
 use crate::config::Config;
-use crate::diagnostic::{Code, Diagnostic};
-use crate::names::{DefId, DefKind, Definitions, Use, did_you_mean};
-use crate::params::{ParamChecker, ParamName, Params, Position, names_in, node_range, read_params};
+use crate::diagnostic::{Code, Diagnostic, Fix, ParamFill};
+use crate::item::ItemKind;
+use crate::names::{NameTable, did_you_mean};
+use crate::params::{
+    Holder, ListClass, ListParts, ParamChecker, ParamName, Params, Position, classify, node_range,
+    read_list,
+};
 use crate::resolved::Name;
-use crate::time::Time;
-use mimic_syntax::ast::ParamParts;
+use crate::xpr::ExpressionFile;
 
-/// Index of a node in [`Lowered::nodes`].
-pub type NodeId = usize;
+pub use crate::body::{
+    ExpressionDef, ItemBody, ItemSourceMap, LoweredItem, Node, NodeId, NodeKind,
+};
 
-/// What a lowered action is.
-#[derive(Clone, Debug, PartialEq)]
-pub enum NodeKind {
-    /// A sequence (`true`) or parallel (`false`) of children.
-    Group {
-        /// `{ }` rather than `[ ]`.
-        sequence: bool,
-        /// The children, in source order.
-        children: Vec<NodeId>,
-    },
-    /// An atomic fade.
-    Fade(Name),
-    /// An atomic oscillation (elastic when it has no `duration`).
-    Oscillation(Name),
-    /// A keyframe action with times relative to its start.
-    Keyframes {
-        /// The parameter.
-        parameter: Name,
-        /// Key times.
-        times: Vec<Time>,
-        /// Key values.
-        values: Vec<f64>,
-    },
-    /// A use of a `def` macro.
-    Macro(DefId),
-    /// A use of a `defxpr` expression.
-    Expression(DefId),
-    /// An action left out because of an error.
-    Invalid,
+/// What the lowerer builds.
+#[derive(Default)]
+struct Parts {
+    body: ItemBody,
+    source_map: ItemSourceMap,
+    /// The problems found, placed by anchors.
+    pub diagnostics: Vec<Diagnostic>,
+    /// A `defxpr`'s file as read, with its own diagnostics.
+    pub expression_file: Option<(String, ExpressionFile)>,
 }
 
-/// One lowered action or group.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Node {
-    /// What it is.
-    pub kind: NodeKind,
-    /// Its checked parameters.
-    pub params: Params,
-    /// Byte range of its text (without surrounding trivia).
-    pub range: (u32, u32),
+/// What lowering an item needs besides its tree.
+pub struct LowerContext<'a> {
+    /// The configuration: parameters and constants.
+    pub config: &'a Config,
+    /// What each defined name is.
+    pub names: &'a NameTable,
+    /// Reads the files of `defxpr`s.
+    pub loader: &'a dyn ExpressionLoader,
 }
 
-/// The lowered program.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Lowered {
-    /// Every node.
-    pub nodes: Vec<Node>,
-    /// The group of `main`, whose range starts at `main`'s `<` or bracket.
-    pub main: Option<NodeId>,
-    /// The group of each `def` macro (by definition index).
-    pub macro_groups: Vec<Option<NodeId>>,
-    /// Every use of a definition as an action name.
-    pub uses: Vec<Use>,
-}
-
-impl Lowered {
-    /// Whether node `id` is an oscillation without `duration`.
-    pub fn is_elastic(&self, id: NodeId) -> bool {
-        let node = &self.nodes[id];
-        matches!(node.kind, NodeKind::Oscillation(_)) && node.params.duration.is_none()
-    }
-}
-
-fn token_range(token: &SyntaxToken) -> (u32, u32) {
-    let r = token.text_range();
-    (r.start().into(), r.end().into())
-}
-
-/// Lowers `main` and every macro definition of `file`.
-pub struct Lowerer<'a> {
-    config: &'a Config,
-    defs: &'a Definitions,
-    diagnostics: &'a mut Vec<Diagnostic>,
-    lowered: Lowered,
-    /// The macro being lowered, `None` in `main`.
-    inside: Option<DefId>,
-}
-
-impl<'a> Lowerer<'a> {
-    /// A lowerer for one program.
-    pub fn new(
-        config: &'a Config,
-        defs: &'a Definitions,
-        diagnostics: &'a mut Vec<Diagnostic>,
-    ) -> Self {
-        Lowerer {
-            config,
-            defs,
-            diagnostics,
-            lowered: Lowered::default(),
-            inside: None,
-        }
-    }
-
-    /// Lowers the whole file.
-    pub fn lower_file(mut self, file: &ast::SourceFile) -> Lowered {
-        for (id, def) in self.defs.list.iter().enumerate() {
-            let group = match &def.kind {
-                DefKind::Macro { group: Some(group) } => {
-                    self.inside = Some(id);
-                    Some(self.lower_group(group, Params::default(), node_range(group.syntax())))
+/// Lowers the item whose tree (rooted at the item) is `item`; `tokens` is
+/// the table of its significant tokens.
+pub fn lower_item(
+    item: &SyntaxNode,
+    kind: ItemKind,
+    tokens: &TokenTable,
+    cx: &LowerContext<'_>,
+) -> LoweredItem {
+    let mut lowerer = Lowerer {
+        cx,
+        tokens,
+        cursor: 0,
+        out: Parts::default(),
+    };
+    match kind {
+        ItemKind::Macro => {
+            if let Some(m) = ast::MacroDef::cast(item.clone()) {
+                lowerer.out.source_map.name = m.name().map(|t| lowerer.token(&t));
+                if let Some(group) = m.group() {
+                    let range = lowerer.node(group.syntax());
+                    let root = lowerer.lower_group(&group, Params::default(), range);
+                    lowerer.out.body.root = Some(root);
                 }
-                _ => None,
-            };
-            self.lowered.macro_groups.push(group);
+            }
         }
-        self.inside = None;
-        if let Some(main) = file.main()
-            && let Some(group) = main.group()
-        {
-            let list = main.params();
-            let params = self.check_params(&read_params(list.as_ref()), Position::Main, false);
-            let start = match &list {
-                Some(list) => node_range(list.syntax()).0,
-                None => node_range(group.syntax()).0,
-            };
-            let range = (start, node_range(group.syntax()).1);
-            self.lowered.main = Some(self.lower_group(&group, params, range));
+        ItemKind::Expression => {
+            if let Some(x) = ast::XprDef::cast(item.clone()) {
+                lowerer.out.source_map.name = x.name().map(|t| lowerer.token(&t));
+                lowerer.expression(&x);
+            }
         }
-        self.lowered
+        ItemKind::Main => {
+            if let Some(main) = ast::Main::cast(item.clone())
+                && let Some(group) = main.group()
+            {
+                let list = main.params();
+                let params = lowerer.check_params(&read_list(list.as_ref()), Position::Main, false);
+                let start = match &list {
+                    Some(list) => node_range(list.syntax()).0,
+                    None => node_range(group.syntax()).0,
+                };
+                let range = lowerer
+                    .tokens
+                    .anchor_range((start, node_range(group.syntax()).1));
+                let root = lowerer.lower_group(&group, params, range);
+                lowerer.out.body.root = Some(root);
+            }
+        }
+    }
+    let out = lowerer.out;
+    LoweredItem {
+        body: Arc::new(out.body),
+        source_map: Arc::new(out.source_map),
+        diagnostics: out.diagnostics,
+        expression_file: out.expression_file,
+    }
+}
+
+#[path = "lower_leaves.rs"]
+mod leaves;
+
+struct Lowerer<'a> {
+    cx: &'a LowerContext<'a>,
+    tokens: &'a TokenTable,
+    /// The first token of the last node anchored (nodes come in pre-order).
+    cursor: usize,
+    out: Parts,
+}
+
+impl Lowerer<'_> {
+    /// The anchors of a token.
+    fn token(&self, token: &SyntaxToken) -> (Anchor, Anchor) {
+        let r = token.text_range();
+        self.tokens.anchor_range((r.start().into(), r.end().into()))
     }
 
-    fn check_params(
-        &mut self,
-        list: &[ParamParts],
-        position: Position,
-        in_sequence: bool,
-    ) -> Params {
+    /// The anchors of a node (asked in pre-order).
+    fn node(&mut self, node: &SyntaxNode) -> (Anchor, Anchor) {
+        self.tokens
+            .anchor_range_from(&mut self.cursor, node_range(node))
+    }
+
+    fn report(&mut self, diagnostic: Diagnostic) {
+        self.out.diagnostics.push(diagnostic);
+    }
+
+    fn check_params(&mut self, list: &ListParts, position: Position, in_sequence: bool) -> Params {
         ParamChecker {
-            config: self.config,
-            diagnostics: self.diagnostics,
+            config: self.cx.config,
+            tokens: self.tokens,
+            diagnostics: &mut self.out.diagnostics,
         }
         .check(list, position, in_sequence)
     }
 
-    fn push(&mut self, kind: NodeKind, params: Params, range: (u32, u32)) -> NodeId {
-        self.lowered.nodes.push(Node {
-            kind,
-            params,
-            range,
-        });
-        self.lowered.nodes.len() - 1
+    /// Adds a node whose text is `range`.
+    fn push(&mut self, kind: NodeKind, params: Params, range: (Anchor, Anchor)) -> NodeId {
+        let id = self.out.body.nodes.alloc(Node { kind, params });
+        self.out.source_map.nodes.insert(id, range);
+        id
     }
 
-    fn lower_group(&mut self, group: &ast::Group, params: Params, range: (u32, u32)) -> NodeId {
+    /// Records, in pre-order, the syntax node of `kind` at `anchors`; its
+    /// node is filled in by [`Lowerer::fill`].
+    fn reserve(&mut self, kind: SyntaxKind, anchors: (Anchor, Anchor)) -> usize {
+        let none = NodeId::from_raw(la_arena::RawIdx::from_u32(u32::MAX));
+        self.out.source_map.by_syntax.push((anchors, kind, none));
+        self.out.source_map.by_syntax.len() - 1
+    }
+
+    fn fill(&mut self, slot: usize, id: NodeId) {
+        self.out.source_map.by_syntax[slot].2 = id;
+    }
+
+    fn range_of(&self, id: NodeId) -> (Anchor, Anchor) {
+        self.out
+            .source_map
+            .nodes
+            .get(id)
+            .copied()
+            .unwrap_or_default()
+    }
+
+    /// Lowers `group` with its checked `params`; `range` is the node's
+    /// text (a group action's, with its parameters).
+    fn lower_group(
+        &mut self,
+        group: &ast::Group,
+        params: Params,
+        range: (Anchor, Anchor),
+    ) -> NodeId {
+        let own = self.node(group.syntax());
+        let slot = self.reserve(group.syntax().kind(), own);
         let sequence = group.is_sequence();
         let children: Vec<NodeId> = group
             .actions()
             .map(|action| self.lower_action(&action, sequence))
             .collect();
-        let id = self.push(
-            NodeKind::Group {
-                sequence,
-                children: Vec::new(),
-            },
-            params,
-            range,
-        );
+        let kind = NodeKind::Group {
+            sequence,
+            children: Vec::new(),
+        };
+        let id = self.push(kind, params, range);
+        self.fill(slot, id);
         for &child in &children {
-            if sequence && self.lowered.is_elastic(child) {
-                let node = &mut self.lowered.nodes[child];
-                node.params.invalid = true;
-                self.diagnostics.push(
+            if sequence && self.out.body.is_elastic(child) {
+                self.out.body.nodes[child].params.invalid = true;
+                let at = self.range_of(child);
+                self.report(
                     Diagnostic::error(
                         Code::ElasticOutsideParallel,
-                        node.range,
+                        at,
                         "an oscillation without `duration` stretches to the end of its parallel, \
                          so it must stand directly in a parallel `[ ]`",
                     )
@@ -191,19 +207,28 @@ impl<'a> Lowerer<'a> {
                 );
             }
         }
-        self.lowered.nodes[id].kind = NodeKind::Group { sequence, children };
+        self.out.body.nodes[id].kind = NodeKind::Group { sequence, children };
         id
     }
 
     fn lower_action(&mut self, action: &ast::Action, in_sequence: bool) -> NodeId {
-        let range = node_range(action.syntax());
+        let range = self.node(action.syntax());
+        let slot = self.reserve(action.syntax().kind(), range);
+        let id = self.lower_action_node(action, in_sequence, range);
+        self.fill(slot, id);
+        id
+    }
+
+    fn lower_action_node(
+        &mut self,
+        action: &ast::Action,
+        in_sequence: bool,
+        range: (Anchor, Anchor),
+    ) -> NodeId {
         match action {
             ast::Action::Group(g) => {
-                let params = self.check_params(
-                    &read_params(g.params().as_ref()),
-                    Position::Group,
-                    in_sequence,
-                );
+                let list = read_list(g.params().as_ref());
+                let params = self.check_params(&list, Position::Group, in_sequence);
                 match g.group() {
                     Some(group) => self.lower_group(&group, params, range),
                     None => self.push(NodeKind::Invalid, params, range),
@@ -213,33 +238,29 @@ impl<'a> Lowerer<'a> {
                 let Some(name) = named.name() else {
                     return self.push(NodeKind::Invalid, Params::default(), range);
                 };
-                let list = read_params(named.params().as_ref());
-                if let Some((def, definition)) = self.defs.get(name.text()) {
-                    self.lowered.uses.push(Use {
-                        def,
-                        range: token_range(&name),
-                        inside: self.inside,
-                    });
-                    let (position, kind) = match definition.kind {
-                        DefKind::Macro { .. } => (Position::Macro, NodeKind::Macro(def)),
-                        DefKind::Expression { .. } => {
-                            (Position::Expression, NodeKind::Expression(def))
-                        }
+                let list = read_list(named.params().as_ref());
+                let defined = self.cx.names.kind(name.text());
+                if let Some(kind) = defined {
+                    let used: Name = name.text().into();
+                    let (position, node) = match kind {
+                        ItemKind::Expression => (Position::Expression, NodeKind::Expression(used)),
+                        _ => (Position::Macro, NodeKind::Macro(used)),
                     };
                     let params = self.check_params(&list, position, in_sequence);
-                    return self.push(kind, params, range);
+                    let id = self.push(node, params, range);
+                    let name_range = self.token(&name);
+                    self.out.source_map.use_names.insert(id, name_range);
+                    self.out.body.uses.push(id);
+                    return id;
                 }
                 let Some(parameter) = self.parameter(&name) else {
                     return self.push(NodeKind::Invalid, Params::default(), range);
                 };
-                let names = names_in(&list);
-                let fade = names.iter().any(|n| n.is_fade());
-                let oscillation = names.iter().any(|n| n.is_oscillation());
-                let position = match (fade, oscillation) {
-                    (true, false) => Position::Fade,
-                    (false, true) => Position::Oscillation,
-                    (true, true) => {
-                        self.diagnostics.push(
+                let names = list.names();
+                let position = match classify(Holder::Parameter, &names) {
+                    ListClass::At(position) => position,
+                    ListClass::Mixed => {
+                        self.report(
                             Diagnostic::error(
                                 Code::MixedKinds,
                                 range,
@@ -250,8 +271,8 @@ impl<'a> Lowerer<'a> {
                         );
                         return self.push(NodeKind::Invalid, Params::default(), range);
                     }
-                    (false, false) => {
-                        self.diagnostics.push(
+                    ListClass::Unclassified => {
+                        self.report(
                             Diagnostic::error(
                                 Code::NoKind,
                                 range,
@@ -267,10 +288,10 @@ impl<'a> Lowerer<'a> {
                 };
                 let mut params = self.check_params(&list, position, in_sequence);
                 if position == Position::Fade {
-                    self.check_fade(&mut params, &parameter, range);
+                    self.check_fade(&mut params, &list, &parameter, range);
                     self.push(NodeKind::Fade(parameter), params, range)
                 } else {
-                    self.check_oscillation(&mut params, &names, &parameter, range);
+                    self.check_oscillation(&mut params, &list, &names, &parameter, range);
                     self.push(NodeKind::Oscillation(parameter), params, range)
                 }
             }
@@ -278,30 +299,28 @@ impl<'a> Lowerer<'a> {
                 let Some(name) = k.name() else {
                     return self.push(NodeKind::Invalid, Params::default(), range);
                 };
-                if let Some((_, def)) = self.defs.get(name.text()) {
-                    self.diagnostics.push(
+                if self.cx.names.kind(name.text()).is_some() {
+                    let at = self.token(&name);
+                    let name = name.text();
+                    self.report(
                         Diagnostic::error(
                             Code::KeyframesOnDefinition,
-                            token_range(&name),
+                            at,
                             format!(
-                                "`{}` is a definition, not an animation parameter; \
-                                     only a parameter takes keyframes",
-                                def.name
+                                "`{name}` is a definition, not an animation parameter; \
+                                     only a parameter takes keyframes"
                             ),
                         )
-                        .with_help(format!("use it as `{}<...>;`", def.name)),
+                        .with_help(format!("use it as `{name}<...>;`")),
                     );
                     return self.push(NodeKind::Invalid, Params::default(), range);
                 }
                 let Some(parameter) = self.parameter(&name) else {
                     return self.push(NodeKind::Invalid, Params::default(), range);
                 };
-                let params = self.check_params(
-                    &read_params(k.params().as_ref()),
-                    Position::Keyframes,
-                    in_sequence,
-                );
-                match k.keyframes().and_then(|keys| self.keyframes(&keys, range)) {
+                let list = read_list(k.params().as_ref());
+                let params = self.check_params(&list, Position::Keyframes, in_sequence);
+                match k.keyframes().and_then(|keys| self.keyframes(&keys)) {
                     Some((times, values)) => self.push(
                         NodeKind::Keyframes {
                             parameter,
@@ -320,43 +339,73 @@ impl<'a> Lowerer<'a> {
     /// The animation parameter `name`, or an unknown-name error.
     fn parameter(&mut self, name: &SyntaxToken) -> Option<Name> {
         let text = name.text();
-        if self.config.is_parameter(text) {
+        let config = self.cx.config;
+        if config.is_parameter(text) {
             return Some(text.into());
         }
-        let candidates = self
-            .config
+        let candidates = config
             .parameters
             .keys()
             .map(|k| &**k)
-            .chain(self.defs.by_name.keys().map(|k| &**k));
+            .chain(self.cx.names.names());
+        let at = self.token(name);
         let mut d = Diagnostic::error(
             Code::UnknownName,
-            token_range(name),
+            at,
             format!(
                 "`{text}` is not an animation parameter of the profile `{}`, a macro or an expression",
-                self.config.profile.as_deref().unwrap_or("")
+                config.profile.as_deref().unwrap_or("")
             ),
         );
         d = match did_you_mean(text, candidates) {
-            Some(s) => d.with_help(format!("did you mean `{s}`?")),
+            Some(s) => d.with_help(format!("did you mean `{s}`?")).with_fix(Fix::Suggestion {
+                range: at,
+                replacement: s.as_str().into(),
+            }),
             None => d.with_help(format!("define it with `def {text} {{ ... }}`, or add it under `[parameters]` in mimic.toml")),
         };
-        self.diagnostics.push(d);
+        self.report(d.with_fix(Fix::DefineMacro { name: text.into() }));
         None
     }
 
-    fn check_fade(&mut self, params: &mut Params, parameter: &str, range: (u32, u32)) {
+    /// The fix that appends `params` to `list`, when it is closed.
+    fn add_params(&self, list: &ListParts, params: Vec<ParamFill>) -> Option<Fix> {
+        let range = list.range()?;
+        let close = list.close()?;
+        Some(Fix::AddParams {
+            list: self
+                .tokens
+                .anchor_range((range.start().into(), range.end().into())),
+            close: self.tokens.start_anchor(close.start().into()),
+            has_params: !list.params.is_empty(),
+            params,
+        })
+    }
+
+    fn check_fade(
+        &mut self,
+        params: &mut Params,
+        list: &ListParts,
+        parameter: &str,
+        range: (Anchor, Anchor),
+    ) {
         if params.value.is_none() && !params.invalid {
-            self.diagnostics.push(
-                Diagnostic::error(
-                    Code::FadeWithoutValue,
-                    range,
-                    format!(
-                        "the fade of `{parameter}` needs a `value`: the level it fades to and holds"
-                    ),
-                )
-                .with_help("add `value=NUMBER`"),
-            );
+            let fill = vec![ParamFill {
+                name: ParamName::Value,
+                value: "1",
+            }];
+            let mut d = Diagnostic::error(
+                Code::FadeWithoutValue,
+                range,
+                format!(
+                    "the fade of `{parameter}` needs a `value`: the level it fades to and holds"
+                ),
+            )
+            .with_help("add `value=NUMBER`");
+            if let Some(fix) = self.add_params(list, fill) {
+                d = d.with_fix(fix);
+            }
+            self.report(d);
             params.invalid = true;
         }
     }
@@ -364,32 +413,35 @@ impl<'a> Lowerer<'a> {
     fn check_oscillation(
         &mut self,
         params: &mut Params,
+        list: &ListParts,
         names: &[ParamName],
         parameter: &str,
-        range: (u32, u32),
+        range: (Anchor, Anchor),
     ) {
-        let missing: Vec<&str> = [("min", params.min), ("max", params.max)]
-            .into_iter()
-            .filter(|(n, v)| {
-                v.is_none()
-                    && !names.contains(&ParamName::from_word(n).unwrap_or(ParamName::Connect))
-            })
-            .map(|(n, _)| n)
-            .collect();
+        let missing: Vec<ParamFill> = [
+            (ParamName::Min, params.min, "0"),
+            (ParamName::Max, params.max, "1"),
+        ]
+        .into_iter()
+        .filter(|(n, v, _)| v.is_none() && !names.contains(n))
+        .map(|(name, _, value)| ParamFill { name, value })
+        .collect();
         if !missing.is_empty() {
-            let list = missing
+            let list_text = missing
                 .iter()
-                .map(|m| format!("`{m}=NUMBER`"))
+                .map(|m| format!("`{}=NUMBER`", m.name.word()))
                 .collect::<Vec<_>>()
                 .join(" and ");
-            self.diagnostics.push(
-                Diagnostic::error(
-                    Code::MissingRange,
-                    range,
-                    format!("the oscillation of `{parameter}` needs both `min` and `max`"),
-                )
-                .with_help(format!("add {list}")),
-            );
+            let mut d = Diagnostic::error(
+                Code::MissingRange,
+                range,
+                format!("the oscillation of `{parameter}` needs both `min` and `max`"),
+            )
+            .with_help(format!("add {list_text}"));
+            if let Some(fix) = self.add_params(list, missing) {
+                d = d.with_fix(fix);
+            }
+            self.report(d);
             params.invalid = true;
         }
         let freq = names.contains(&ParamName::Freq);
@@ -400,7 +452,7 @@ impl<'a> Lowerer<'a> {
             } else {
                 format!("the oscillation of `{parameter}` needs `freq` (Hz) or `period` (seconds)")
             };
-            self.diagnostics.push(
+            self.report(
                 Diagnostic::error(Code::FrequencyCount, range, message)
                     .with_help("e.g. `period=2`"),
             );
@@ -409,7 +461,7 @@ impl<'a> Lowerer<'a> {
         if let (Some(min), Some(max)) = (params.min, params.max)
             && min > max
         {
-            self.diagnostics.push(
+            self.report(
                 Diagnostic::error(
                     Code::MinAboveMax,
                     range,
@@ -420,99 +472,43 @@ impl<'a> Lowerer<'a> {
             params.invalid = true;
         }
     }
+}
 
-    /// Checks and reads keyframes (spec 6.4).
-    fn keyframes(
-        &mut self,
-        keys: &ast::Keyframes,
-        range: (u32, u32),
-    ) -> Option<(Vec<Time>, Vec<f64>)> {
-        let time_tokens = keys.times();
-        let value_tokens = keys.values();
-        let keys_range = node_range(keys.syntax());
-        let mut ok = true;
-        if time_tokens.len() != value_tokens.len() {
-            self.diagnostics.push(Diagnostic::error(
-                Code::KeyCountMismatch,
-                keys_range,
-                format!(
-                    "{} keyframe times but {} values; give one value per time",
-                    time_tokens.len(),
-                    value_tokens.len()
-                ),
-            ));
-            ok = false;
-        } else if time_tokens.len() < 2 {
-            self.diagnostics.push(
-                Diagnostic::error(
-                    Code::TooFewKeys,
-                    keys_range,
-                    "a keyframe action needs at least two keyframes",
-                )
-                .with_help("e.g. `( 0 1; 0 0.5; )`"),
-            );
-            ok = false;
-        }
-        let mut times = Vec::with_capacity(time_tokens.len());
-        let mut previous: Option<(Decimal, &SyntaxToken)> = None;
-        for token in &time_tokens {
-            let Some(decimal) = Decimal::parse(token.text()) else {
-                ok = false;
-                continue;
-            };
-            if decimal.is_negative() {
-                self.diagnostics.push(Diagnostic::error(
-                    Code::NegativeKeyTime,
-                    token_range(token),
-                    "keyframe times are relative to the action's start and must be 0 or more",
-                ));
-                ok = false;
-            }
-            if let Some((prev, prev_token)) = &previous
-                && decimal.cmp_value(prev) == std::cmp::Ordering::Less
-            {
-                self.diagnostics.push(
-                    Diagnostic::error(
-                        Code::DecreasingKeyTimes,
-                        token_range(token),
-                        format!(
-                            "keyframe time {} comes after {}; times must not decrease",
-                            token.text(),
-                            prev_token.text()
-                        ),
-                    )
-                    .with_related(token_range(prev_token), "the previous time"),
-                );
-                ok = false;
-            }
-            match decimal.to_nanos() {
-                Some(ns) => times.push(Time::from_nanos(ns)),
-                None => {
-                    self.diagnostics.push(Diagnostic::error(
-                        Code::TimeOutOfRange,
-                        token_range(token),
-                        "keyframe time outside the representable range (about ±292 years)",
-                    ));
-                    ok = false;
-                }
-            }
-            previous = Some((decimal, token));
-        }
-        let mut values = Vec::with_capacity(value_tokens.len());
-        for token in &value_tokens {
-            match Decimal::parse(token.text()).map(|d| d.to_f64()) {
-                Some(v) if v.is_finite() => values.push(v),
-                _ => {
-                    self.diagnostics.push(Diagnostic::error(
-                        Code::NotFinite,
-                        token_range(token),
-                        "keyframe value too large to be represented",
-                    ));
-                    ok = false;
-                }
-            }
-        }
-        let _ = range;
-        ok.then_some((times, values))
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::NoFiles;
+    use crate::item::ItemTree;
+
+    fn lowered(text: &str) -> Vec<LoweredItem> {
+        let items = ItemTree::new(&mimic_syntax::parse(text).syntax_node());
+        let names = NameTable::new(&items);
+        let config = Config::default();
+        let cx = LowerContext {
+            config: &config,
+            names: &names,
+            loader: &NoFiles,
+        };
+        items
+            .iter()
+            .map(|(_, item)| {
+                let tokens = TokenTable::new(&item.green);
+                lower_item(&item.syntax(), item.kind(), &tokens, &cx)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn lowering_does_not_see_whitespace_or_comments() {
+        let a = lowered("def m { jaw <in=1>; }\nmain { m; jaw <in=1, valeu=2>; }");
+        let b = lowered(
+            "def m {\n  // no value\n  jaw <in=1>;\n}\n\n\nmain {\n  m;\n  jaw <in=1,\n       valeu=2>;\n}",
+        );
+        assert_eq!(a, b);
+        assert_eq!(a[0].diagnostics.len(), 1, "{:?}", a[0].diagnostics);
+        assert_eq!(a[1].diagnostics.len(), 1, "{:?}", a[1].diagnostics);
+        let c = lowered("def m { jaw <in=1>; }\nmain { m; jaw <in=1, value=2>; }");
+        assert_eq!(a[0], c[0]);
+        assert_ne!(a[1], c[1]);
     }
 }

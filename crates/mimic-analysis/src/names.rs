@@ -1,14 +1,16 @@
 //! Definitions (`def`, `defxpr`): the shared namespace, duplicates, names
-//! that clash with the profile, recursion and unused definitions.
+//! that clash with the profile, the uses of definitions, recursion and
+//! unused definitions. Everything here is position-free: definitions are
+//! items, uses are nodes; the source map places them.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 
-use mimic_syntax::ast::{self, AstNode};
+use la_arena::{Arena, Idx};
 
-use crate::diagnostic::{Code, Diagnostic};
-use crate::params::node_range;
+use crate::item::{ItemId, ItemKind, ItemTree};
+use crate::lower::ItemBody;
 use crate::resolved::Name;
-use crate::xpr::Level;
+use crate::source_map::SourceRef;
 
 /// The closest name to `word` among `candidates`, when one is close enough
 /// to be a likely typo.
@@ -26,121 +28,103 @@ pub fn did_you_mean<'a>(
         .map(|(_, c)| c.to_string())
 }
 
-/// Index of a definition in [`Definitions::list`].
-pub type DefId = usize;
-
-/// What a definition defines.
-#[derive(Clone, Debug, PartialEq)]
-pub enum DefKind {
-    /// `def NAME { ... }`; the range of its group's brackets, if any.
-    Macro {
-        /// The definition's group.
-        group: Option<ast::Group>,
-    },
-    /// `defxpr NAME "file"`.
-    Expression {
-        /// The file name as written.
-        path: Option<String>,
-        /// Byte range of the file name.
-        path_range: Option<(u32, u32)>,
-        /// The levels read from the file (empty when it could not be read).
-        levels: Vec<Level>,
-    },
+/// What each defined name is, as lowering needs it: the first definition
+/// of a name decides. Equal across edits that add, remove or rename no
+/// definition.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct NameTable {
+    kinds: BTreeMap<Name, ItemKind>,
 }
 
+impl NameTable {
+    /// The defined names of `items`.
+    pub fn new(items: &ItemTree) -> NameTable {
+        let mut kinds = BTreeMap::new();
+        for (_, item) in items.iter() {
+            if let Some(name) = item.name() {
+                kinds.entry(name.clone()).or_insert(item.kind());
+            }
+        }
+        NameTable { kinds }
+    }
+
+    /// Whether `name` is a macro or an expression.
+    pub fn kind(&self, name: &str) -> Option<ItemKind> {
+        self.kinds.get(name).copied()
+    }
+
+    /// Every defined name.
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.kinds.keys().map(|k| &**k)
+    }
+}
+
+/// The index of a definition in [`Definitions::list`].
+pub type DefId = Idx<Definition>;
+
 /// One definition.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Definition {
     /// Its name.
     pub name: Name,
-    /// Byte range of the name.
-    pub name_range: (u32, u32),
-    /// Byte range of the whole definition.
-    pub range: (u32, u32),
-    /// What it defines.
-    pub kind: DefKind,
-    /// Whether a second definition of the same name exists (only the first
-    /// one is used).
+    /// Its item.
+    pub item: ItemId,
+    /// A macro or an expression.
+    pub kind: ItemKind,
+    /// Whether an earlier definition has the same name (only the first one
+    /// is used).
     pub duplicate: bool,
 }
 
 /// All definitions of a program.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Definitions {
     /// In source order, duplicates included.
-    pub list: Vec<Definition>,
+    pub list: Arena<Definition>,
     /// The first definition of each name.
     pub by_name: HashMap<Name, DefId>,
 }
 
 impl Definitions {
-    /// The definition called `name`.
+    /// The definitions among `items`.
+    pub fn new(items: &ItemTree) -> Definitions {
+        let mut defs = Definitions::default();
+        for (item, it) in items.iter() {
+            let Some(name) = it.name() else { continue };
+            let duplicate = defs.by_name.contains_key(name);
+            let id = defs.list.alloc(Definition {
+                name: name.clone(),
+                item,
+                kind: it.kind(),
+                duplicate,
+            });
+            defs.by_name.entry(name.clone()).or_insert(id);
+        }
+        defs
+    }
+
+    /// The definition called `name` (the first one of that name).
     pub fn get(&self, name: &str) -> Option<(DefId, &Definition)> {
         self.by_name.get(name).map(|&id| (id, &self.list[id]))
     }
-}
 
-/// Collects the definitions of `file`, reporting duplicates and clashes with
-/// profile parameters. `load` reads the levels of an expression file and
-/// reports its problems.
-pub fn collect_definitions(
-    file: &ast::SourceFile,
-    is_profile_parameter: &dyn Fn(&str) -> bool,
-    load: &mut dyn FnMut(&ast::XprDef, &mut Vec<Diagnostic>) -> Vec<Level>,
-    diagnostics: &mut Vec<Diagnostic>,
-) -> Definitions {
-    let mut defs = Definitions::default();
-    for definition in file.definitions() {
-        let Some(name_token) = definition.name() else {
-            continue;
-        };
-        let r = name_token.text_range();
-        let name_range = (r.start().into(), r.end().into());
-        let name: Name = name_token.text().into();
-        let kind = match &definition {
-            ast::Definition::Macro(m) => DefKind::Macro { group: m.group() },
-            ast::Definition::Xpr(x) => DefKind::Expression {
-                path: x.path(),
-                path_range: x.file().map(|t| {
-                    let r = t.text_range();
-                    (r.start().into(), r.end().into())
-                }),
-                levels: load(x, diagnostics),
-            },
-        };
-        let id = defs.list.len();
-        let mut duplicate = false;
-        if let Some(&first) = defs.by_name.get(&name) {
-            duplicate = true;
-            diagnostics.push(
-                Diagnostic::error(
-                    Code::DuplicateDefinition,
-                    name_range,
-                    format!("`{name}` is defined twice; rename one of the definitions"),
-                )
-                .with_related(defs.list[first].name_range, "first defined here"),
-            );
-        } else {
-            if is_profile_parameter(&name) {
-                diagnostics.push(Diagnostic::error(
-                    Code::DefinitionShadowsParameter,
-                    name_range,
-                    format!(
-                        "`{name}` is an animation parameter of the profile; choose another name"
-                    ),
-                ));
-            }
-            defs.by_name.insert(name.clone(), id);
-        }
-        defs.list.push(Definition {
-            name,
-            name_range,
-            range: node_range(definition.syntax()),
-            kind,
-            duplicate,
-        });
+    /// The definition of `item`.
+    pub fn of_item(&self, item: ItemId) -> Option<DefId> {
+        self.list
+            .iter()
+            .find(|(_, d)| d.item == item)
+            .map(|(id, _)| id)
     }
-    defs
+
+    /// The number of definitions.
+    pub fn len(&self) -> usize {
+        self.list.len()
+    }
+
+    /// Whether there is none.
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
 }
 
 /// A use of a definition as an action name.
@@ -148,106 +132,200 @@ pub fn collect_definitions(
 pub struct Use {
     /// The definition used.
     pub def: DefId,
-    /// Byte range of the name at the use.
-    pub range: (u32, u32),
+    /// The action that uses it.
+    pub at: SourceRef,
     /// The macro whose body holds the use, `None` in `main`.
     pub inside: Option<DefId>,
 }
 
-/// Reports recursive macros (each cycle once, at its first definition, with
-/// the uses along the cycle) and unused definitions. Returns, per
-/// definition, whether it lies on a cycle.
-pub fn check_uses(
+/// Every use of a definition: the bodies of the definitions in source
+/// order, then `main`'s (the item `main`). `body` gives the body of an
+/// item.
+pub fn collect_uses<'a>(
+    main: Option<ItemId>,
     defs: &Definitions,
-    uses: &[Use],
-    diagnostics: &mut Vec<Diagnostic>,
-) -> Vec<bool> {
-    let n = defs.list.len();
-    let mut edges: Vec<Vec<&Use>> = vec![Vec::new(); n];
-    let mut used = vec![false; n];
-    for u in uses {
-        used[u.def] = true;
-        if let Some(from) = u.inside {
-            edges[from].push(u);
-        }
-    }
-    for (id, def) in defs.list.iter().enumerate() {
-        if !used[id] && !def.duplicate {
-            diagnostics.push(
-                Diagnostic::new(
-                    Code::UnusedDefinition,
-                    def.name_range,
-                    format!("`{}` is defined but never used", def.name),
-                )
-                .with_help("use it as an action, or remove the definition"),
-            );
-        }
-    }
-    // Iterative depth-first search; a back edge closes a cycle.
-    #[derive(Clone, Copy, PartialEq)]
-    enum Mark {
-        New,
-        Open,
-        Done,
-    }
-    let mut mark = vec![Mark::New; n];
-    let mut on_cycle = vec![false; n];
-    for root in 0..n {
-        if mark[root] != Mark::New {
-            continue;
-        }
-        // (definition, next edge index, the use that led here)
-        let mut stack: Vec<(DefId, usize, Option<&Use>)> = vec![(root, 0, None)];
-        mark[root] = Mark::Open;
-        while let Some(&mut (node, ref mut next, _)) = stack.last_mut() {
-            let Some(edge) = edges[node].get(*next).copied() else {
-                mark[node] = Mark::Done;
-                stack.pop();
-                continue;
-            };
-            *next += 1;
-            match mark[edge.def] {
-                Mark::New => {
-                    mark[edge.def] = Mark::Open;
-                    stack.push((edge.def, 0, Some(edge)));
-                }
-                Mark::Open => {
-                    let start = stack
-                        .iter()
-                        .position(|(d, _, _)| *d == edge.def)
-                        .unwrap_or(0);
-                    let members: Vec<DefId> = stack[start..].iter().map(|(d, _, _)| *d).collect();
-                    for &m in &members {
-                        on_cycle[m] = true;
-                    }
-                    let names: Vec<&str> = members
-                        .iter()
-                        .chain(std::iter::once(&edge.def))
-                        .map(|&d| &*defs.list[d].name)
-                        .collect();
-                    let head = &defs.list[edge.def];
-                    let mut d = Diagnostic::error(
-                        Code::RecursiveMacro,
-                        head.name_range,
-                        format!("macro `{}` is recursive: {}", head.name, names.join(" → ")),
-                    )
-                    .with_help("a macro cannot use itself, directly or through other macros");
-                    for (_, _, via) in &stack[start + 1..] {
-                        if let Some(via) = via {
-                            d = d.with_related(
-                                via.range,
-                                format!("uses `{}` here", defs.list[via.def].name),
-                            );
-                        }
-                    }
-                    d = d.with_related(edge.range, format!("uses `{}` here", head.name));
-                    diagnostics.push(d);
-                }
-                Mark::Done => {}
+    body: &dyn Fn(ItemId) -> &'a ItemBody,
+) -> Vec<Use> {
+    let mut out = Vec::new();
+    let holders = defs
+        .list
+        .iter()
+        .map(|(id, d)| (d.item, Some(id)))
+        .chain(main.map(|m| (m, None)));
+    for (item, inside) in holders {
+        let body = body(item);
+        for &node in &body.uses {
+            if let Some((def, _)) = body.use_name(node).and_then(|n| defs.get(n)) {
+                out.push(Use {
+                    def,
+                    at: SourceRef { item, node },
+                    inside,
+                });
             }
         }
     }
-    on_cycle
+    out
+}
+
+/// A cycle of macros that use each other.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Cycle {
+    /// The macro where the cycle was found (reported there).
+    pub head: DefId,
+    /// The macros along the cycle, from the head back to it.
+    pub path: Vec<DefId>,
+    /// The uses along the cycle (indices into the uses), in order.
+    pub via: Vec<usize>,
+}
+
+/// What the uses tell about the definitions.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct UseGraph {
+    /// Per definition, whether anything uses it.
+    pub used: Vec<bool>,
+    /// Per definition, whether it lies on a cycle.
+    pub on_cycle: Vec<bool>,
+    /// Each cycle, once.
+    pub cycles: Vec<Cycle>,
+    /// The definitions in an order where every macro comes after the
+    /// macros it uses.
+    pub dependency_order: Vec<DefId>,
+}
+
+fn def_id(index: usize) -> DefId {
+    DefId::from_raw(la_arena::RawIdx::from_u32(index as u32))
+}
+
+fn def_index(id: DefId) -> usize {
+    u32::from(id.into_raw()) as usize
+}
+
+impl UseGraph {
+    /// The graph of `uses` over `defs`: recursion by an iterative DFS that
+    /// finds each cycle once, and the dependency order.
+    pub fn new(defs: &Definitions, uses: &[Use]) -> UseGraph {
+        let n = defs.len();
+        let mut edges: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let mut used = vec![false; n];
+        for (i, u) in uses.iter().enumerate() {
+            used[def_index(u.def)] = true;
+            if let Some(from) = u.inside {
+                edges[def_index(from)].push(i);
+            }
+        }
+        #[derive(Clone, Copy, PartialEq)]
+        enum Mark {
+            New,
+            Open,
+            Done,
+        }
+        let mut mark = vec![Mark::New; n];
+        let mut on_cycle = vec![false; n];
+        let mut cycles = Vec::new();
+        for root in 0..n {
+            if mark[root] != Mark::New {
+                continue;
+            }
+            // (definition, next edge index, the use that led here)
+            let mut stack: Vec<(usize, usize, Option<usize>)> = vec![(root, 0, None)];
+            mark[root] = Mark::Open;
+            while let Some(&mut (node, ref mut next, _)) = stack.last_mut() {
+                let Some(&edge) = edges[node].get(*next) else {
+                    mark[node] = Mark::Done;
+                    stack.pop();
+                    continue;
+                };
+                *next += 1;
+                let target = def_index(uses[edge].def);
+                match mark[target] {
+                    Mark::New => {
+                        mark[target] = Mark::Open;
+                        stack.push((target, 0, Some(edge)));
+                    }
+                    Mark::Open => {
+                        let start = stack.iter().position(|(d, _, _)| *d == target).unwrap_or(0);
+                        let members: Vec<usize> =
+                            stack[start..].iter().map(|(d, _, _)| *d).collect();
+                        for &m in &members {
+                            on_cycle[m] = true;
+                        }
+                        let mut via: Vec<usize> = stack[start + 1..]
+                            .iter()
+                            .filter_map(|(_, _, v)| *v)
+                            .collect();
+                        via.push(edge);
+                        cycles.push(Cycle {
+                            head: def_id(target),
+                            path: members
+                                .iter()
+                                .chain(std::iter::once(&target))
+                                .map(|&d| def_id(d))
+                                .collect(),
+                            via,
+                        });
+                    }
+                    Mark::Done => {}
+                }
+            }
+        }
+        UseGraph {
+            used,
+            on_cycle,
+            cycles,
+            dependency_order: dependency_order(n, &edges, uses),
+        }
+    }
+
+    /// Whether definition `def` is used.
+    pub fn is_used(&self, def: DefId) -> bool {
+        self.used.get(def_index(def)).copied().unwrap_or(false)
+    }
+
+    /// Whether definition `def` lies on a cycle.
+    pub fn is_on_cycle(&self, def: DefId) -> bool {
+        self.on_cycle.get(def_index(def)).copied().unwrap_or(false)
+    }
+
+    /// The names of the macros on cycles (their uses cannot be timed).
+    pub fn recursive_names(&self, defs: &Definitions) -> Vec<Name> {
+        let mut names: Vec<Name> = defs
+            .list
+            .iter()
+            .filter(|(id, _)| self.is_on_cycle(*id))
+            .map(|(_, d)| d.name.clone())
+            .collect();
+        names.sort();
+        names.dedup();
+        names
+    }
+}
+
+/// Post-order of the use edges: every definition after those it uses.
+fn dependency_order(n: usize, edges: &[Vec<usize>], uses: &[Use]) -> Vec<DefId> {
+    let mut order = Vec::with_capacity(n);
+    let mut seen = vec![false; n];
+    for root in 0..n {
+        if seen[root] {
+            continue;
+        }
+        seen[root] = true;
+        let mut stack = vec![(root, 0usize)];
+        while let Some((node, next)) = stack.last_mut() {
+            let node = *node;
+            if let Some(&edge) = edges[node].get(*next) {
+                *next += 1;
+                let to = def_index(uses[edge].def);
+                if !seen[to] {
+                    seen[to] = true;
+                    stack.push((to, 0));
+                }
+            } else {
+                order.push(def_id(node));
+                stack.pop();
+            }
+        }
+    }
+    order
 }
 
 #[cfg(test)]

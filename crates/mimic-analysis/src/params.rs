@@ -1,210 +1,24 @@
-//! Action parameters `< ... >`: what each name means, where it may stand,
-//! and the checks of spec section 3.
+//! Action parameters `< ... >`: reading a parameter list and the checks of
+//! spec section 3, from the vocabulary of [`crate::vocabulary`] (re-exported
+//! here).
 
 use mimic_syntax::SyntaxNode;
-use mimic_syntax::ast::{ParamList, ParamParts, ParamToken};
+use mimic_syntax::ast::{AstNode, ParamList, ParamParts, ParamToken};
 use mimic_syntax::number::Decimal;
 use mimic_syntax::{SyntaxKind, TextRange};
 
+use crate::anchor::TokenTable;
 use crate::config::Config;
-use crate::diagnostic::{Code, Diagnostic};
+use crate::diagnostic::{Code, Diagnostic, Fix};
 use crate::names::did_you_mean;
 use crate::ratio::Ratio;
 use crate::resolved::{Blend, Shape};
 use crate::time::Time;
 
-/// A parameter name that means something inside `< >`.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
-pub enum ParamName {
-    /// `left[=d]`
-    Left,
-    /// `right[=d]`
-    Right,
-    /// `in=d`
-    In,
-    /// `hold=d`
-    Hold,
-    /// `out=d`
-    Out,
-    /// `value=v`
-    Value,
-    /// `connect`
-    Connect,
-    /// `duration=d`
-    Duration,
-    /// `freq=f`
-    Freq,
-    /// `period=p`
-    Period,
-    /// `min=v`
-    Min,
-    /// `max=v`
-    Max,
-    /// `linear`, `sin`, `log`, `exp`
-    Shape(Shape),
-    /// `add`, `average`, `overwrite`
-    Blend(Blend),
-}
-
-/// Whether a parameter is written with `=`.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub enum ValueRule {
-    /// `left`, `right`: with or without.
-    Optional,
-    /// Numeric parameters: always.
-    Required,
-    /// `connect`, shapes, blending modes: never.
-    None,
-}
-
-/// Every parameter name, in the order of the spec's table.
-pub const PARAM_NAMES: [&str; 19] = [
-    "left",
-    "right",
-    "in",
-    "hold",
-    "out",
-    "value",
-    "connect",
-    "duration",
-    "freq",
-    "period",
-    "min",
-    "max",
-    "linear",
-    "sin",
-    "log",
-    "exp",
-    "add",
-    "average",
-    "overwrite",
-];
-
-impl ParamName {
-    /// The parameter called `word`.
-    pub fn from_word(word: &str) -> Option<ParamName> {
-        Some(match word {
-            "left" => ParamName::Left,
-            "right" => ParamName::Right,
-            "in" => ParamName::In,
-            "hold" => ParamName::Hold,
-            "out" => ParamName::Out,
-            "value" => ParamName::Value,
-            "connect" => ParamName::Connect,
-            "duration" => ParamName::Duration,
-            "freq" => ParamName::Freq,
-            "period" => ParamName::Period,
-            "min" => ParamName::Min,
-            "max" => ParamName::Max,
-            _ => {
-                return Shape::from_keyword(word)
-                    .map(ParamName::Shape)
-                    .or_else(|| Blend::from_keyword(word).map(ParamName::Blend));
-            }
-        })
-    }
-
-    /// How the parameter takes a value.
-    pub fn value_rule(self) -> ValueRule {
-        match self {
-            ParamName::Left | ParamName::Right => ValueRule::Optional,
-            ParamName::Connect | ParamName::Shape(_) | ParamName::Blend(_) => ValueRule::None,
-            _ => ValueRule::Required,
-        }
-    }
-
-    /// Whether it makes an atomic action a fade.
-    pub fn is_fade(self) -> bool {
-        matches!(
-            self,
-            ParamName::In
-                | ParamName::Hold
-                | ParamName::Out
-                | ParamName::Value
-                | ParamName::Connect
-        )
-    }
-
-    /// Whether it makes an atomic action an oscillation.
-    pub fn is_oscillation(self) -> bool {
-        matches!(
-            self,
-            ParamName::Min
-                | ParamName::Max
-                | ParamName::Freq
-                | ParamName::Period
-                | ParamName::Duration
-        )
-    }
-
-    /// Whether the parameter may stand on `position`.
-    pub fn allowed_on(self, position: Position) -> bool {
-        let common = matches!(
-            self,
-            ParamName::Left | ParamName::Right | ParamName::Shape(_) | ParamName::Blend(_)
-        );
-        match position {
-            Position::Fade => common || self.is_fade(),
-            Position::Oscillation => common || self.is_oscillation(),
-            Position::Expression => common || self.is_fade(),
-            Position::Keyframes | Position::Group | Position::Macro => common,
-            Position::Main => common && self != ParamName::Right,
-        }
-    }
-}
-
-/// The kind of thing a parameter list belongs to (spec 3, "Allowed where").
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub enum Position {
-    /// An atomic fade.
-    Fade,
-    /// An atomic oscillation.
-    Oscillation,
-    /// A keyframe action.
-    Keyframes,
-    /// A nested group.
-    Group,
-    /// A use of a `def` macro.
-    Macro,
-    /// A use of a `defxpr` expression.
-    Expression,
-    /// `main`.
-    Main,
-}
-
-impl Position {
-    /// How the position is called in messages.
-    pub fn describe(self) -> &'static str {
-        match self {
-            Position::Fade => "a fade",
-            Position::Oscillation => "an oscillation",
-            Position::Keyframes => "a keyframe action",
-            Position::Group => "a nested group",
-            Position::Macro => "a macro use",
-            Position::Expression => "an expression use",
-            Position::Main => "`main`",
-        }
-    }
-
-    /// What may stand there, for messages.
-    pub fn allowed_list(self) -> &'static str {
-        match self {
-            Position::Fade => {
-                "left/right, in, hold, out, value, connect, a shape and a blending mode"
-            }
-            Position::Oscillation => {
-                "left/right, duration, freq or period, min, max, a shape and a blending mode"
-            }
-            Position::Expression => {
-                "left/right, in, hold, out, value, connect, a shape and a blending mode"
-            }
-            Position::Keyframes | Position::Group | Position::Macro => {
-                "only left/right, a shape and a blending mode"
-            }
-            Position::Main => "only left, a shape and a blending mode",
-        }
-    }
-}
+pub use crate::vocabulary::{
+    Holder, ListClass, ParamClass, ParamDocs, ParamName, ParamSpec, Position, VOCABULARY,
+    ValueRule, classify,
+};
 
 /// How an action is aligned.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
@@ -259,9 +73,55 @@ pub struct Params {
     pub invalid: bool,
 }
 
-/// The parameters of a list, each read in one pass.
-pub fn read_params(list: Option<&ParamList>) -> Vec<ParamParts> {
-    list.map(ParamList::parts).unwrap_or_default()
+/// A parameter list read in one pass: its parameters, and the list itself
+/// for the places that fixes need (its range, its `>`, its commas), found
+/// only when a fix asks.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct ListParts {
+    /// Every parameter's name, `=` and value.
+    pub params: Vec<ParamParts>,
+    /// The list, `<` to `>`.
+    pub list: Option<ParamList>,
+}
+
+impl ListParts {
+    /// The (valid) names written in the list.
+    pub fn names(&self) -> Vec<ParamName> {
+        names_in(&self.params)
+    }
+
+    /// The whole list, `<` to `>`.
+    pub fn range(&self) -> Option<TextRange> {
+        self.list.as_ref().map(|l| l.syntax().text_range())
+    }
+
+    /// The tokens of the list of kind `kind`.
+    fn tokens(&self, kind: SyntaxKind) -> impl Iterator<Item = TextRange> + '_ {
+        self.list
+            .iter()
+            .flat_map(|l| l.syntax().children_with_tokens())
+            .filter_map(|e| e.into_token())
+            .filter(move |t| t.kind() == kind)
+            .map(|t| t.text_range())
+    }
+
+    /// The closing `>`, when the list has one.
+    pub fn close(&self) -> Option<TextRange> {
+        self.tokens(SyntaxKind::R_ANGLE).next()
+    }
+
+    /// The commas between the parameters.
+    pub fn commas(&self) -> Vec<TextRange> {
+        self.tokens(SyntaxKind::COMMA).collect()
+    }
+}
+
+/// Reads a parameter list (empty when there is none).
+pub fn read_list(list: Option<&ParamList>) -> ListParts {
+    ListParts {
+        params: list.map(ParamList::parts).unwrap_or_default(),
+        list: list.cloned(),
+    }
 }
 
 /// The names present in a parameter list (valid names only).
@@ -284,10 +144,13 @@ pub fn node_range(node: &SyntaxNode) -> (u32, u32) {
     (r.start().into(), r.end().into())
 }
 
-/// Checks of one parameter list.
+/// Checks of one parameter list of an item. Its diagnostics are placed by
+/// anchors of the item's tokens ([`crate::anchor`]).
 pub struct ParamChecker<'a> {
     /// Configuration (constants).
     pub config: &'a Config,
+    /// The significant tokens of the item, to anchor ranges.
+    pub tokens: &'a TokenTable,
     /// Where problems go.
     pub diagnostics: &'a mut Vec<Diagnostic>,
 }
@@ -295,7 +158,7 @@ pub struct ParamChecker<'a> {
 /// A numeric parameter value as written, or its constant.
 struct Number {
     decimal: Decimal,
-    range: (u32, u32),
+    range: TextRange,
 }
 
 impl ParamChecker<'_> {
@@ -303,25 +166,65 @@ impl ParamChecker<'_> {
         self.diagnostics.push(diagnostic);
     }
 
+    /// The anchors of `range`.
+    fn anchored(&self, range: TextRange) -> (u32, u32) {
+        self.tokens.anchor_range(text_range(range))
+    }
+
+    /// The fix that removes parameter `index` of `list`.
+    fn removal(&self, list: &ListParts, index: usize) -> Option<Fix> {
+        let param = list.params.get(index)?.range;
+        let list_range = list.range()?;
+        let removal = if list.params.len() == 1 {
+            self.anchored(list_range)
+        } else if let Some(next) = list.params.get(index + 1) {
+            (
+                self.tokens.start_anchor(param.start().into()),
+                self.tokens.start_anchor(next.range.start().into()),
+            )
+        } else {
+            let commas = list.commas();
+            let comma = commas.iter().rev().find(|c| c.end() <= param.start())?;
+            (
+                self.tokens.start_anchor(comma.start().into()),
+                self.tokens.end_anchor(param.end().into()),
+            )
+        };
+        Some(Fix::RemoveParam {
+            param: self.anchored(param),
+            list: self.anchored(list_range),
+            removal,
+        })
+    }
+
     /// Checks `list` standing on `position`; `in_sequence` tells whether the
     /// action stands directly in a sequence.
-    pub fn check(&mut self, list: &[ParamParts], position: Position, in_sequence: bool) -> Params {
+    pub fn check(&mut self, list: &ListParts, position: Position, in_sequence: bool) -> Params {
         let mut params = Params::default();
-        let mut seen: Vec<(ParamName, (u32, u32))> = Vec::new();
-        for param in list {
+        let mut seen: Vec<(ParamName, TextRange)> = Vec::new();
+        for (index, param) in list.params.iter().enumerate() {
             let Some(name_token) = &param.name else {
                 continue;
             };
-            let range = (param.range.start().into(), param.range.end().into());
+            // Anchored only when reported: most parameters have no problem.
+            let range = param.range;
             let word = name_token.text();
             let Some(name) = ParamName::from_word(word) else {
+                let at = self.anchored(name_token.range);
                 let mut d = Diagnostic::error(
                     Code::UnknownParameter,
-                    text_range(name_token.range),
+                    at,
                     format!("unknown parameter `{word}`"),
                 );
-                match did_you_mean(word, PARAM_NAMES.iter().copied()) {
-                    Some(s) => d = d.with_help(format!("did you mean `{s}`?")),
+                match did_you_mean(word, VOCABULARY.iter().map(|s| s.word)) {
+                    Some(s) => {
+                        d = d
+                            .with_help(format!("did you mean `{s}`?"))
+                            .with_fix(Fix::Suggestion {
+                                range: at,
+                                replacement: s.as_str().into(),
+                            })
+                    }
                     None => {
                         d = d.with_help(format!(
                             "{} takes {}",
@@ -338,7 +241,7 @@ impl ParamChecker<'_> {
                 self.report(
                     Diagnostic::error(
                         Code::NotAllowedHere,
-                        range,
+                        self.anchored(range),
                         format!("`{word}` is not allowed on {}", position.describe()),
                     )
                     .with_help(format!(
@@ -350,7 +253,7 @@ impl ParamChecker<'_> {
                 params.invalid = true;
                 continue;
             }
-            if let Some(&(_, first)) = seen.iter().find(|(n, _)| same_slot(*n, name)) {
+            if let Some(&(_, first)) = seen.iter().find(|(n, _)| n.same_slot(name)) {
                 let (code, message) = match name {
                     ParamName::Shape(_) => (
                         Code::TwoShapes,
@@ -366,7 +269,8 @@ impl ParamChecker<'_> {
                     ),
                 };
                 self.report(
-                    Diagnostic::error(code, range, message).with_related(first, "first given here"),
+                    Diagnostic::error(code, self.anchored(range), message)
+                        .with_related(self.anchored(first), "first given here"),
                 );
                 params.invalid = true;
                 continue;
@@ -381,24 +285,26 @@ impl ParamChecker<'_> {
                 self.report(
                     Diagnostic::error(
                         Code::LeftAndRight,
-                        range,
+                        self.anchored(range),
                         "an action has at most one of `left` and `right`; remove one",
                     )
-                    .with_related(first, "the other alignment"),
+                    .with_related(self.anchored(first), "the other alignment"),
                 );
                 params.invalid = true;
                 continue;
             }
             seen.push((name, range));
             if name == ParamName::Right && in_sequence {
-                self.report(
-                    Diagnostic::error(
-                        Code::RightInSequence,
-                        range,
-                        "`right` is not allowed inside a sequence: actions in a sequence follow each other",
-                    )
-                    .with_help("remove `right`, or put the action in a parallel `[ ]`"),
-                );
+                let mut d = Diagnostic::error(
+                    Code::RightInSequence,
+                    self.anchored(range),
+                    "`right` is not allowed inside a sequence: actions in a sequence follow each other",
+                )
+                .with_help("remove `right`, or put the action in a parallel `[ ]`");
+                if let Some(fix) = self.removal(list, index) {
+                    d = d.with_fix(fix);
+                }
+                self.report(d);
                 params.invalid = true;
                 continue;
             }
@@ -415,15 +321,19 @@ impl ParamChecker<'_> {
         param: &ParamParts,
         name: ParamName,
         word: &str,
-        range: (u32, u32),
+        range: TextRange,
         params: &mut Params,
     ) -> bool {
         let value = param.value.as_ref();
         match (name.value_rule(), value, param.eq) {
             (ValueRule::Required, None, None) => {
                 self.report(
-                    Diagnostic::error(Code::NeedsValue, range, format!("`{word}` needs a value"))
-                        .with_help(format!("write `{word}=NUMBER`")),
+                    Diagnostic::error(
+                        Code::NeedsValue,
+                        self.anchored(range),
+                        format!("`{word}` needs a value"),
+                    )
+                    .with_help(format!("write `{word}=NUMBER`")),
                 );
                 return false;
             }
@@ -431,7 +341,7 @@ impl ParamChecker<'_> {
                 self.report(
                     Diagnostic::error(
                         Code::TakesNoValue,
-                        range,
+                        self.anchored(range),
                         format!("`{word}` takes no value"),
                     )
                     .with_help(format!("write just `{word}`")),
@@ -467,7 +377,7 @@ impl ParamChecker<'_> {
                 if n.decimal.is_negative() {
                     self.report(Diagnostic::error(
                         Code::NegativeDuration,
-                        n.range,
+                        self.anchored(n.range),
                         format!("`{word}` is a duration and must be 0 or more"),
                     ));
                     return false;
@@ -490,7 +400,7 @@ impl ParamChecker<'_> {
                 if n.decimal.is_negative() || n.decimal.is_zero() {
                     self.report(Diagnostic::error(
                         Code::NonPositiveFrequency,
-                        n.range,
+                        self.anchored(n.range),
                         format!("`{word}` must be greater than 0"),
                     ));
                     return false;
@@ -508,7 +418,7 @@ impl ParamChecker<'_> {
                 if !ratio.to_f64().is_finite() || ratio.to_f64() <= 0.0 {
                     self.report(Diagnostic::error(
                         Code::NonPositiveFrequency,
-                        n.range,
+                        self.anchored(n.range),
                         format!("`{word}` is out of range"),
                     ));
                     return false;
@@ -523,7 +433,7 @@ impl ParamChecker<'_> {
                 if !v.is_finite() {
                     self.report(Diagnostic::error(
                         Code::NotFinite,
-                        n.range,
+                        self.anchored(n.range),
                         format!("`{word}` is too large to be represented"),
                     ));
                     return false;
@@ -541,7 +451,7 @@ impl ParamChecker<'_> {
 
     /// The number a value stands for: a NUMBER or a known constant.
     fn number(&mut self, value: &ParamToken) -> Option<Number> {
-        let range = text_range(value.range);
+        let range = value.range;
         let text = value.text();
         if value.kind == SyntaxKind::NUMBER {
             // The lexer only makes NUMBER tokens of the spec's form.
@@ -553,13 +463,19 @@ impl ParamChecker<'_> {
                 range,
             }),
             None => {
+                let range = self.anchored(range);
                 let mut d = Diagnostic::error(
                     Code::UnknownConstant,
                     range,
                     format!("unknown constant `{text}`"),
                 );
                 d = match did_you_mean(text, self.config.constants.keys().map(|k| &**k)) {
-                    Some(s) => d.with_help(format!("did you mean `{s}`?")),
+                    Some(s) => d
+                        .with_help(format!("did you mean `{s}`?"))
+                        .with_fix(Fix::Suggestion {
+                            range,
+                            replacement: s.as_str().into(),
+                        }),
                     None => d.with_help(format!(
                         "define it with `--define {text}=NUMBER` or under `[constants]` in mimic.toml"
                     )),
@@ -577,7 +493,7 @@ impl ParamChecker<'_> {
             None => {
                 self.report(Diagnostic::error(
                     Code::TimeOutOfRange,
-                    n.range,
+                    self.anchored(n.range),
                     format!("`{word}` is outside the representable time range (about ±292 years)"),
                 ));
                 None
@@ -586,19 +502,9 @@ impl ParamChecker<'_> {
     }
 }
 
-/// Whether two names fill the same slot (a repetition).
-fn same_slot(a: ParamName, b: ParamName) -> bool {
-    match (a, b) {
-        (ParamName::Shape(_), ParamName::Shape(_)) | (ParamName::Blend(_), ParamName::Blend(_)) => {
-            true
-        }
-        _ => a == b,
-    }
-}
-
 #[cfg(test)]
 mod tests {
-    use super::node_range;
+    use super::*;
 
     #[test]
     fn nodes_start_and_end_at_significant_tokens() {

@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use crate::ratio::Ratio;
+use crate::source_map::SourceRef;
 use crate::time::Time;
 
 /// The name of an animation parameter, macro or expression.
@@ -150,18 +151,19 @@ impl EntryKind {
 }
 
 /// One action or group of the expanded program with its resolved interval.
+///
+/// Position-free: [`TimelineEntry::source`] names the node it comes from;
+/// [`crate::SourceMap::entry_range`] gives its byte range in the program
+/// and [`crate::SourceMap::entry_lines`] its lines.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TimelineEntry {
     /// What the entry is.
     pub kind: EntryKind,
     /// The animation parameter of an atomic action.
     pub parameter: Option<Name>,
-    /// Byte range of the entry's text in the program file.
-    pub range: (u32, u32),
-    /// 1-based first line of the entry's text.
-    pub line_start: u32,
-    /// 1-based last line of the entry's text.
-    pub line_end: u32,
+    /// The node of the program's source it comes from (the fades of an
+    /// expression use share the use's node).
+    pub source: SourceRef,
     /// Resolved start.
     pub start: Time,
     /// Resolved end.

@@ -214,6 +214,12 @@ pub fn convert(d: &mimic_analysis::Diagnostic) -> Diagnostic {
 }
 
 impl Loaded {
+    /// The first and last source lines of a timeline entry (spec 8).
+    pub fn entry_lines(&self) -> impl Fn(&mimic_analysis::TimelineEntry) -> (u32, u32) + '_ {
+        let index = mimic_analysis::LineIndex::new(&self.text);
+        move |entry| self.analysis.source_map.entry_lines(entry, &index)
+    }
+
     /// Prints `extra` and the analysis diagnostics (and those of the
     /// expression files) to standard error; whether any is an error.
     pub fn report(&self, extra: &[mimic_analysis::Diagnostic]) -> bool {
@@ -245,7 +251,10 @@ impl Loaded {
     ) -> Option<(&mimic_analysis::ResolvedProgram, mimic_tracks::Tracks)> {
         let (tracks, diagnostics) = match (&self.analysis.program, self.analysis.has_errors()) {
             (Some(program), false) => {
-                mimic_tracks::report::compile_with_diagnostics(program, &self.options)
+                let (tracks, found) =
+                    mimic_tracks::report::compile_with_diagnostics(program, &self.options);
+                let map = &self.analysis.source_map;
+                (tracks, found.iter().map(|d| map.place_at(d)).collect())
             }
             _ => (None, Vec::new()),
         };

@@ -9,40 +9,17 @@ use std::sync::Arc;
 use criterion::{Criterion, criterion_group, criterion_main};
 use mimic_ide::AnalysisHost;
 
-/// The paper's Table 2 program, the unit the generated program repeats.
-const TABLE2: &str = include_str!("../../../examples/paper-table2.mimic");
+#[path = "support/program.rs"]
+mod program;
 
-/// A valid program of about `lines` lines: a macro, then a `main` parallel
-/// of copies of Table 2's group with comments and macro uses (in parallel,
-/// so that the program lasts minutes, not hours, and stays under the
-/// sample limit).
-fn program(lines: usize) -> String {
-    let body = TABLE2.split_once("main").map_or(TABLE2, |(_, b)| b);
-    let body = body.split_once("\n\n//").map_or(body, |(b, _)| b).trim();
-    let mut text =
-        String::from("def blink { eyelid_left <in=0.1, hold=0, out=0.1, value=1>; }\nmain [\n");
-    let mut copy = 0;
-    while text.lines().count() < lines {
-        copy += 1;
-        text.push_str(&format!("  // copy {copy}\n  <left={}.5> ", copy % 7));
-        text.push_str(body);
-        text.push_str("\n  blink;\n");
-    }
-    text.push_str("]\n");
-    text
-}
+use program::Edit;
 
 fn bench(c: &mut Criterion) {
-    let text = program(10_000);
+    let text = program::program(10_000);
     assert!(mimic_syntax::parse(&text).errors().is_empty());
     let lines = text.lines().count();
-    // A one-character edit in the middle: `value=0.1` ↔ `value=0.2`.
     let middle = text.len() / 2;
-    let at = middle + text[middle..].find("value=0.1").unwrap() + "value=0.".len();
-    let mut edited = text.clone();
-    edited.replace_range(at..at + 1, "2");
-    let (text, edited): (Arc<str>, Arc<str>) =
-        (Arc::from(text.as_str()), Arc::from(edited.as_str()));
+    let text: Arc<str> = Arc::from(text.as_str());
 
     let mut host = AnalysisHost::new();
     let path = PathBuf::from("/mimic-bench/program.mimic");
@@ -53,14 +30,25 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group(format!("ide/{lines}-lines"));
     group.sample_size(30);
     let mut flip = false;
-    group.bench_function("edit+diagnostics", |b| {
-        b.iter(|| {
-            flip = !flip;
-            let next = if flip { &edited } else { &text };
-            host.set_file_text(&path, Arc::clone(next));
-            black_box(host.snapshot().diagnostics(file).unwrap())
-        })
-    });
+    // One edit (alternating with the original text) followed by the
+    // diagnostics: inside a definition, inside `main`, and a space.
+    for kind in Edit::ALL {
+        let edited: Arc<str> = Arc::from(kind.apply(&text));
+        assert!(host.snapshot().diagnostics(file).unwrap().is_empty());
+        let name = match kind {
+            Edit::InMain => "edit+diagnostics".to_string(),
+            other => format!("edit-{}+diagnostics", other.name()),
+        };
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                flip = !flip;
+                let next = if flip { &edited } else { &text };
+                host.set_file_text(&path, Arc::clone(next));
+                black_box(host.snapshot().diagnostics(file).unwrap())
+            })
+        });
+    }
+    let edited: Arc<str> = Arc::from(Edit::InMain.apply(&text));
     // The share of the edit: new input, parse (for the file's links).
     group.bench_function("edit-only", |b| {
         b.iter(|| {

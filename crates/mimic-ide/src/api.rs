@@ -43,6 +43,21 @@ impl Snapshot {
         )
     }
 
+    /// The byte range of the text each timeline entry comes from, by entry
+    /// index (empty without a program): what a preview needs to show where
+    /// an action is written.
+    pub fn entry_ranges(&self, file: FileId) -> Cancellable<Vec<(u32, u32)>> {
+        self.with(file, Vec::new, |db, f| {
+            let analysis = crate::semantics::analysis(db, f);
+            analysis.program().map_or_else(Vec::new, |p| {
+                p.timeline
+                    .iter()
+                    .map(|e| analysis.source_map.entry_range(e))
+                    .collect()
+            })
+        })
+    }
+
     /// The times of every group and action, and the program's length.
     pub fn code_lenses(&self, file: FileId) -> Cancellable<Vec<CodeLens>> {
         self.with(file, Vec::new, crate::lenses::code_lenses)
@@ -58,7 +73,22 @@ impl Snapshot {
 
     /// Every classified token, in order; none spans lines.
     pub fn semantic_tokens(&self, file: FileId) -> Cancellable<Vec<SemanticToken>> {
-        self.with(file, Vec::new, crate::semantic_tokens::semantic_tokens)
+        self.with(file, Vec::new, |db, f| {
+            crate::semantic_tokens::semantic_tokens(db, f, None)
+        })
+    }
+
+    /// The classified tokens that touch `range`, in order; only that part
+    /// of the tree is walked.
+    pub fn semantic_tokens_in(
+        &self,
+        file: FileId,
+        range: (u32, u32),
+    ) -> Cancellable<Vec<SemanticToken>> {
+        self.with(file, Vec::new, |db, f| {
+            let range = clamp_range(&text_of(db, f), range);
+            crate::semantic_tokens::semantic_tokens(db, f, Some(range))
+        })
     }
 
     /// Completions at `offset`.

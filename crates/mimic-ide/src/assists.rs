@@ -1,22 +1,21 @@
-//! Code actions: quick fixes keyed to diagnostic codes.
+//! Code actions: quick fixes built from the fix data of each diagnostic
+//! ([`Fix`]); no fix ever reads a message or a help text.
 //!
-//! | code | fix |
+//! | fix | diagnostics |
 //! | --- | --- |
-//! | E0010 | add the missing `;` |
-//! | E0015 | quote the bare file name |
-//! | E0101, E0201, E0107 | apply the "did you mean `x`?" suggestion |
-//! | E0101 | define the unknown name as a macro before `main` |
-//! | E0208 | remove `right` inside a sequence |
-//! | E0212 | add the missing `value=` |
-//! | E0213 | add the missing `min=` / `max=` |
-//! | W0105 | remove the unused definition |
+//! | add the missing `;` | E0010 |
+//! | quote the bare file name | E0015 |
+//! | apply the "did you mean `x`?" suggestion | E0101, E0201, E0107 |
+//! | define the unknown name as a macro before `main` | E0101 |
+//! | remove `right` inside a sequence | E0208 |
+//! | add the missing `value=` / `min=` / `max=` | E0212, E0213 |
+//! | remove the unused definition | W0105 |
 
-use mimic_syntax::SyntaxKind::*;
-use mimic_syntax::{Code, SyntaxNode, TextRange, TextSize};
+use mimic_analysis::{Fix, ParamFill};
 
-use crate::db::{SourceFile, parse, text_of};
-use crate::util::{node_range, token_range};
-use crate::{Assist, AssistKind, IdeDiagnostic, SourceChange, TextEdit};
+use crate::db::{SourceFile, text_of};
+use crate::semantics::analysis;
+use crate::{Assist, AssistKind, FileId, IdeDiagnostic, SourceChange, TextEdit};
 
 /// The quick fixes of the diagnostics that touch `range`.
 pub(crate) fn code_actions(
@@ -26,23 +25,36 @@ pub(crate) fn code_actions(
 ) -> Vec<Assist> {
     let diagnostics = crate::diagnostics::diagnostics(db, file);
     let text = text_of(db, file);
-    let root = parse(db, file).syntax_node();
-    let ctx = Ctx {
-        text: &text,
-        root: &root,
+    let main = {
+        let analysis = analysis(db, file);
+        analysis.items.main().map(|m| analysis.items[m].offset)
     };
+    let ctx = Ctx { text: &text, main };
+    assists(&ctx, file.id(db), &diagnostics, range)
+}
+
+/// The quick fixes of `diagnostics` of `file` that touch `range`.
+fn assists(
+    ctx: &Ctx<'_>,
+    file: FileId,
+    diagnostics: &[IdeDiagnostic],
+    range: (u32, u32),
+) -> Vec<Assist> {
     let mut out = Vec::new();
-    for d in diagnostics.iter() {
+    for d in diagnostics {
         if d.range.0 > range.1 || range.0 > d.range.1 {
             continue;
         }
-        for (title, edits) in fixes(&ctx, d) {
+        for fix in &d.fixes {
+            let Some((title, edits)) = edits(ctx, fix) else {
+                continue;
+            };
             out.push(Assist {
                 title,
                 kind: AssistKind::QuickFix,
                 diagnostic_code: Some(d.code),
                 change: SourceChange {
-                    edits: vec![(file.id(db), edits)],
+                    edits: vec![(file, edits)],
                 },
             });
         }
@@ -50,10 +62,11 @@ pub(crate) fn code_actions(
     out
 }
 
-/// What the fixes need.
+/// What the edits need besides the fix.
 struct Ctx<'a> {
     text: &'a str,
-    root: &'a SyntaxNode,
+    /// Where `main` starts, if there is one.
+    main: Option<u32>,
 }
 
 /// An edit.
@@ -64,169 +77,89 @@ fn edit(range: (u32, u32), new_text: impl Into<String>) -> TextEdit {
     }
 }
 
-/// The text between the first pair of backquotes after `prefix` in `help`.
-fn quoted_after<'a>(help: &'a str, prefix: &str) -> Option<&'a str> {
-    let rest = &help[help.find(prefix)? + prefix.len()..];
-    let start = rest.find('`')? + 1;
-    let end = start + rest[start..].find('`')?;
-    Some(&rest[start..end])
+/// The title and edits of one fix.
+fn edits(ctx: &Ctx<'_>, fix: &Fix) -> Option<(String, Vec<TextEdit>)> {
+    Some(match fix {
+        Fix::Insert { at, text } => (format!("Add `{text}`"), vec![edit((*at, *at), text)]),
+        Fix::QuoteFileName { range, quoted } => (
+            format!("Quote the file name: {quoted}"),
+            vec![edit(*range, quoted)],
+        ),
+        Fix::Suggestion { range, replacement } => (
+            format!("Change to `{replacement}`"),
+            vec![edit(*range, &**replacement)],
+        ),
+        Fix::DefineMacro { name } => {
+            let at = ctx.main?;
+            (
+                format!("Define `{name}` as a macro"),
+                vec![edit((at, at), format!("def {name} {{\n  \n}}\n"))],
+            )
+        }
+        Fix::RemoveParam {
+            param,
+            list,
+            removal,
+        } => {
+            let word = ctx.text.get(param.0 as usize..param.1 as usize)?;
+            let word = word.split('=').next().unwrap_or(word).trim();
+            let range = if removal == list {
+                // The whole `<...>`, with the blanks before it.
+                let before = ctx.text.get(..list.0 as usize)?;
+                (before.trim_end_matches([' ', '\t']).len() as u32, list.1)
+            } else {
+                *removal
+            };
+            (format!("Remove `{word}`"), vec![edit(range, "")])
+        }
+        Fix::AddParams {
+            list,
+            close,
+            has_params,
+            params,
+        } => add_params(ctx, *list, *close, *has_params, params)?,
+        Fix::RemoveDefinition { range } => (
+            "Remove the unused definition".to_string(),
+            vec![edit(whole_lines(ctx.text, *range), "")],
+        ),
+    })
 }
 
-/// The fixes of one diagnostic: titles and edits.
-fn fixes(ctx: &Ctx<'_>, d: &IdeDiagnostic) -> Vec<(String, Vec<TextEdit>)> {
-    let help = d.help.as_deref().unwrap_or("");
-    let mut out = Vec::new();
-    match d.code {
-        Code::MissingSemicolon => out.push((
-            "Add `;`".to_string(),
-            vec![edit((d.range.0, d.range.0), ";")],
-        )),
-        Code::BareFileName => {
-            if let Some(quoted) = help.strip_prefix("quote the file name: ") {
-                out.push((
-                    format!("Quote the file name: {quoted}"),
-                    vec![edit(d.range, quoted)],
-                ));
-            }
-        }
-        Code::UnknownName | Code::UnknownParameter | Code::UnknownConstant => {
-            if let Some(suggestion) = quoted_after(help, "did you mean") {
-                out.push((
-                    format!("Change to `{suggestion}`"),
-                    vec![edit(d.range, suggestion)],
-                ));
-            }
-            if d.code == Code::UnknownName
-                && let Some(fix) = define_macro(ctx, d)
-            {
-                out.push(fix);
-            }
-        }
-        Code::RightInSequence => {
-            if let Some(edits) = remove_param(ctx, d.range) {
-                out.push(("Remove `right`".to_string(), edits));
-            }
-        }
-        Code::FadeWithoutValue => {
-            if let Some(edits) = add_params(ctx, d.range, &["value=1"]) {
-                out.push(("Add `value=1`".to_string(), edits));
-            }
-        }
-        Code::MissingRange => {
-            let missing: Vec<&str> = [("`min=", "min=0"), ("`max=", "max=1")]
-                .into_iter()
-                .filter(|(needle, _)| help.contains(needle))
-                .map(|(_, text)| text)
-                .collect();
-            if !missing.is_empty()
-                && let Some(edits) = add_params(ctx, d.range, &missing)
-            {
-                out.push((format!("Add `{}`", missing.join("`, `")), edits));
-            }
-        }
-        Code::UnusedDefinition => {
-            if let Some(edits) = remove_definition(ctx, d.range) {
-                out.push(("Remove the unused definition".to_string(), edits));
-            }
-        }
-        _ => {}
-    }
-    out
-}
-
-/// `def NAME {\n  \n}\n` before `main`.
-fn define_macro(ctx: &Ctx<'_>, d: &IdeDiagnostic) -> Option<(String, Vec<TextEdit>)> {
-    let name = ctx.text.get(d.range.0 as usize..d.range.1 as usize)?;
-    let main = ctx.root.children().find(|n| n.kind() == MAIN)?;
-    let at = node_range(&main).0;
-    Some((
-        format!("Define `{name}` as a macro"),
-        vec![edit((at, at), format!("def {name} {{\n  \n}}\n"))],
-    ))
-}
-
-/// The node of `kind` whose range without trivia is `range`.
-fn node_at(
+/// Appends `params` before the list's `>`, in the list's own style.
+fn add_params(
     ctx: &Ctx<'_>,
-    range: (u32, u32),
-    kinds: &[mimic_syntax::SyntaxKind],
-) -> Option<SyntaxNode> {
-    let text_range = TextRange::new(
-        TextSize::from(range.0),
-        TextSize::from(range.1.max(range.0)),
-    );
-    let element = ctx.root.covering_element(text_range);
-    let start = match element {
-        mimic_syntax::SyntaxElement::Node(n) => n,
-        mimic_syntax::SyntaxElement::Token(t) => t.parent()?,
-    };
-    start
-        .ancestors()
-        .find(|n| kinds.contains(&n.kind()) && node_range(n) == range)
-}
-
-/// Removes the parameter at `range` with its comma (or the whole list).
-fn remove_param(ctx: &Ctx<'_>, range: (u32, u32)) -> Option<Vec<TextEdit>> {
-    let param = node_at(ctx, range, &[PARAM])?;
-    let list = param.parent()?;
-    let params: Vec<SyntaxNode> = list.children().filter(|n| n.kind() == PARAM).collect();
-    if params.len() == 1 {
-        // The whole `<...>`, with the space before it.
-        let (a, b) = node_range(&list);
-        let before = ctx.text[..a as usize].trim_end_matches([' ', '\t']).len() as u32;
-        return Some(vec![edit((before, b), "")]);
-    }
-    let i = params.iter().position(|p| *p == param)?;
-    let (a, b) = if i + 1 < params.len() {
-        (node_range(&param).0, node_range(&params[i + 1]).0)
-    } else {
-        let comma = param
-            .prev_sibling_or_token()
-            .into_iter()
-            .flat_map(|e| std::iter::successors(Some(e), |e| e.prev_sibling_or_token()))
-            .filter_map(|e| e.into_token())
-            .find(|t| t.kind() == COMMA)?;
-        (token_range(&comma).0, node_range(&param).1)
-    };
-    Some(vec![edit((a, b), "")])
-}
-
-/// Appends parameters to the list of the action at `range`.
-fn add_params(ctx: &Ctx<'_>, range: (u32, u32), params: &[&str]) -> Option<Vec<TextEdit>> {
-    let action = node_at(ctx, range, &[NAMED_ACTION])?;
-    let list = action.children().find(|n| n.kind() == PARAM_LIST)?;
-    let close = list
-        .children_with_tokens()
-        .filter_map(|e| e.into_token())
-        .find(|t| t.kind() == R_ANGLE)?;
-    let list_text = list.text().to_string();
+    list: (u32, u32),
+    close: u32,
+    has_params: bool,
+    params: &[ParamFill],
+) -> Option<(String, Vec<TextEdit>)> {
+    let list_text = ctx.text.get(list.0 as usize..list.1 as usize)?;
     let sep = if list_text.contains(", ") || !list_text.contains(',') {
         ", "
     } else {
         ","
     };
-    let at = token_range(&close).0;
-    let has_params = list.children().any(|n| n.kind() == PARAM);
+    let written: Vec<String> = params
+        .iter()
+        .map(|p| match p.value {
+            "" => p.name.word().to_string(),
+            value => format!("{}={value}", p.name.word()),
+        })
+        .collect();
     let mut text = if has_params {
         sep.to_string()
     } else {
         String::new()
     };
-    text.push_str(&params.join(sep));
-    Some(vec![edit((at, at), text)])
+    text.push_str(&written.join(sep));
+    Some((
+        format!("Add `{}`", written.join("`, `")),
+        vec![edit((close, close), text)],
+    ))
 }
 
-/// Removes a definition (by its name's range), with its whole lines.
-fn remove_definition(ctx: &Ctx<'_>, name_range: (u32, u32)) -> Option<Vec<TextEdit>> {
-    let token = ctx
-        .root
-        .token_at_offset(TextSize::from(name_range.0))
-        .right_biased()?;
-    let def = token
-        .parent_ancestors()
-        .find(|n| matches!(n.kind(), MACRO_DEF | XPR_DEF))?;
-    let (mut a, mut b) = node_range(&def);
-    let text = ctx.text;
+/// `range` widened to whole lines when nothing else stands on them.
+fn whole_lines(text: &str, (mut a, mut b): (u32, u32)) -> (u32, u32) {
     let line_start = text[..a as usize].rfind('\n').map_or(0, |i| i + 1);
     if text[line_start..a as usize].trim().is_empty() {
         a = line_start as u32;
@@ -236,7 +169,7 @@ fn remove_definition(ctx: &Ctx<'_>, name_range: (u32, u32)) -> Option<Vec<TextEd
     if rest[..line_end].trim().is_empty() {
         b += line_end as u32;
     }
-    Some(vec![edit((a, b), "")])
+    (a, b)
 }
 
 #[cfg(test)]
@@ -356,6 +289,39 @@ mod tests {
 
         "#]],
         );
+    }
+
+    /// Rewording a message or a help text never loses a fix: every
+    /// diagnostic's message and help replaced by "x", the fixes are the
+    /// same.
+    #[test]
+    fn fixes_never_read_messages() {
+        let program = "defxpr smile smile.xpr\ndef unused { jaw <in=1, value=1>; }\n\
+                       main [ jwa <in=1, value=1>; jaw <in=1, valeu=1>; jaw <in=1,hold=2>; \
+                       jaw <max=1, period=2>; { jaw <in=1, right, value=1>; } jaw <in=1, value=1> ]";
+        let f = Fixture::new(program);
+        let snap = f.snap();
+        let whole = (0, f.text.len() as u32);
+        let before = snap.code_actions(f.file, whole).unwrap();
+        assert!(before.len() >= 8, "{before:#?}");
+        let diagnostics = snap.diagnostics(f.file).unwrap();
+        let ctx = super::Ctx {
+            text: &f.text,
+            main: f.text.find("main").map(|m| m as u32),
+        };
+        let reworded: Vec<crate::IdeDiagnostic> = diagnostics
+            .into_iter()
+            .map(|mut d| {
+                d.message = "x".to_string();
+                d.help = d.help.map(|_| "x".to_string());
+                for (_, message) in &mut d.related {
+                    *message = "x".to_string();
+                }
+                d
+            })
+            .collect();
+        let after = super::assists(&ctx, f.file, &reworded, whole);
+        assert_eq!(before, after);
     }
 
     #[test]

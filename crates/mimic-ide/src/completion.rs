@@ -5,14 +5,16 @@
 
 use std::collections::BTreeSet;
 
-use mimic_analysis::params::{PARAM_NAMES, ParamName, Position, ValueRule};
-use mimic_syntax::SyntaxKind::{self, *};
+use mimic_analysis::ItemKind;
+use mimic_analysis::params::{
+    Holder, ListClass, ParamName, Position, VOCABULARY, ValueRule, classify, read_list,
+};
+use mimic_syntax::SyntaxKind::*;
+use mimic_syntax::ast::{AstNode, ParamList};
 use mimic_syntax::{SyntaxNode, SyntaxToken, TextSize};
 
-use crate::db::{
-    DefInfo, FileKind, ProgramAnalysis, SourceFile, analysis, file_kind, parse, project_config,
-    text_of,
-};
+use crate::db::{FileKind, SourceFile, file_kind, parse, project_config, text_of};
+use crate::semantics::{ProgramAnalysis, analysis};
 use crate::util::{token_before, token_range};
 use crate::{CompletionItem, CompletionKind};
 
@@ -47,7 +49,7 @@ pub(crate) fn completions(
     match context {
         Context::ParamName(list) => param_names(&analysis, &list, word.as_ref()),
         Context::ParamValue(name) => constants(&analysis, &name),
-        Context::Action => action_names(&analysis, &root, word.as_ref()),
+        Context::Action => action_names(db, file, &analysis, &root, word.as_ref()),
         Context::TopLevel => keywords(&root),
         Context::None => Vec::new(),
     }
@@ -121,7 +123,7 @@ fn context(root: &SyntaxNode, offset: u32) -> (Option<SyntaxToken>, Context) {
             }
         }
         (STRING | SEMICOLON, XPR_DEF) => Context::TopLevel,
-        (kind, _) if is_top_level_error(&before, kind) => Context::TopLevel,
+        _ if is_top_level_error(&before) => Context::TopLevel,
         _ => Context::None,
     };
     (word, context)
@@ -139,7 +141,7 @@ fn closed(token: &SyntaxToken) -> bool {
 
 /// Whether `token` is a stray token at the top level (after which a
 /// definition or `main` may follow).
-fn is_top_level_error(token: &SyntaxToken, _kind: SyntaxKind) -> bool {
+fn is_top_level_error(token: &SyntaxToken) -> bool {
     token
         .parent()
         .is_some_and(|p| p.kind() == ERROR && p.parent().is_some_and(|g| g.kind() == SOURCE_FILE))
@@ -147,24 +149,21 @@ fn is_top_level_error(token: &SyntaxToken, _kind: SyntaxKind) -> bool {
 
 /// The name of a PARAM node.
 fn param_name(param: &SyntaxNode) -> String {
-    param
-        .children_with_tokens()
-        .filter_map(|e| e.into_token())
-        .find(|t| t.kind() == IDENT)
+    mimic_syntax::ast::Param::cast(param.clone())
+        .and_then(|p| p.name())
         .map(|t| t.text().to_string())
         .unwrap_or_default()
 }
 
 /// The names written in a parameter list, except the one being typed.
 fn written(list: &SyntaxNode, word: Option<&SyntaxToken>) -> Vec<ParamName> {
-    list.children()
-        .filter(|p| p.kind() == PARAM)
+    let typed = word.map(|w| w.text_range());
+    read_list(ParamList::cast(list.clone()).as_ref())
+        .params
+        .iter()
         .filter_map(|p| {
-            let name = p
-                .children_with_tokens()
-                .filter_map(|e| e.into_token())
-                .find(|t| t.kind() == IDENT)?;
-            if Some(&name) == word {
+            let name = p.name.as_ref()?;
+            if Some(name.range) == typed {
                 return None;
             }
             ParamName::from_word(name.text())
@@ -172,53 +171,42 @@ fn written(list: &SyntaxNode, word: Option<&SyntaxToken>) -> Vec<ParamName> {
         .collect()
 }
 
-/// The position of a parameter list; `None` for an atomic action whose
-/// kind is not known yet (fade or oscillation).
+/// The position of a parameter list, by the classification lowering uses;
+/// `None` for an atomic action whose kind is not known yet (fade or
+/// oscillation). A list mixing both is completed as a fade.
 fn position(
     analysis: &ProgramAnalysis,
     list: &SyntaxNode,
     names: &[ParamName],
 ) -> Option<Option<Position>> {
     let holder = list.parent()?;
-    Some(match holder.kind() {
-        MAIN => Some(Position::Main),
-        GROUP_ACTION => Some(Position::Group),
-        KEYFRAME_ACTION => Some(Position::Keyframes),
+    let holder = match holder.kind() {
+        MAIN => Holder::Main,
+        GROUP_ACTION => Holder::Group,
+        KEYFRAME_ACTION => Holder::Keyframes,
         NAMED_ACTION => {
             let name = holder
                 .children_with_tokens()
                 .filter_map(|e| e.into_token())
                 .find(|t| t.kind() == IDENT)?;
-            match analysis.def(name.text()).map(|(_, d)| &d.kind) {
-                Some(DefInfo::Macro { .. }) => Some(Position::Macro),
-                Some(DefInfo::Expression { .. }) => Some(Position::Expression),
-                None if names.iter().any(|n| n.is_fade()) => Some(Position::Fade),
-                None if names.iter().any(|n| n.is_oscillation()) => Some(Position::Oscillation),
-                None => None,
+            match analysis.def(name.text()).map(|(_, d)| d.kind) {
+                Some(ItemKind::Expression) => Holder::Expression,
+                Some(_) => Holder::Macro,
+                None => Holder::Parameter,
             }
         }
         _ => return None,
+    };
+    Some(match classify(holder, names) {
+        ListClass::At(position) => Some(position),
+        ListClass::Mixed => Some(Position::Fade),
+        ListClass::Unclassified => None,
     })
 }
 
 /// Whether `candidate` would repeat or conflict with a written name.
 fn taken(candidate: ParamName, names: &[ParamName]) -> bool {
-    names.iter().any(|&n| {
-        n == candidate
-            || matches!(
-                (n, candidate),
-                (ParamName::Shape(_), ParamName::Shape(_))
-                    | (ParamName::Blend(_), ParamName::Blend(_))
-                    | (
-                        ParamName::Left | ParamName::Right,
-                        ParamName::Left | ParamName::Right
-                    )
-                    | (
-                        ParamName::Freq | ParamName::Period,
-                        ParamName::Freq | ParamName::Period
-                    )
-            )
-    })
+    names.iter().any(|&n| n.conflicts_with(candidate))
 }
 
 /// Parameter names (and snippets) for a parameter list.
@@ -241,12 +229,9 @@ fn param_names(
     };
     let mut items = Vec::new();
     let fade_like = matches!(position, None | Some(Position::Fade | Position::Expression));
-    let fade_written = names.iter().any(|n| {
-        matches!(
-            n,
-            ParamName::In | ParamName::Hold | ParamName::Out | ParamName::Value
-        )
-    });
+    let fade_written = names
+        .iter()
+        .any(|&n| n.is_fade() && n != ParamName::Connect);
     if fade_like && !fade_written {
         let value = if position == Some(Position::Expression) {
             "1"
@@ -260,12 +245,9 @@ fn param_names(
         ));
     }
     let oscillation_like = matches!(position, None | Some(Position::Oscillation));
-    let oscillation_written = names.iter().any(|n| {
-        matches!(
-            n,
-            ParamName::Min | ParamName::Max | ParamName::Freq | ParamName::Period
-        )
-    });
+    let oscillation_written = names
+        .iter()
+        .any(|&n| n.is_oscillation() && n != ParamName::Duration);
     if oscillation_like && !oscillation_written {
         items.push(snippet(
             "oscillation",
@@ -273,22 +255,19 @@ fn param_names(
             "min=${1},max=${2},period=${3}",
         ));
     }
-    for word in PARAM_NAMES {
-        let Some(name) = ParamName::from_word(word) else {
-            continue;
-        };
+    for spec in &VOCABULARY {
+        let name = spec.name;
         if !allowed(name) || taken(name, &names) || (name == ParamName::Right && in_sequence) {
             continue;
         }
-        let insert_text = match name.value_rule() {
-            ValueRule::Required => format!("{word}="),
-            ValueRule::Optional | ValueRule::None => word.to_string(),
+        let insert_text = match spec.value {
+            ValueRule::Required => format!("{}=", spec.word),
+            ValueRule::Optional | ValueRule::None => spec.word.to_string(),
         };
-        let detail = crate::param_docs::doc(word).map(|d| d.short.to_string());
         items.push(CompletionItem {
-            label: word.to_string(),
+            label: spec.word.to_string(),
             kind: CompletionKind::ParameterName,
-            detail,
+            detail: Some(spec.docs.short.to_string()),
             insert_text,
             is_snippet: false,
         });
@@ -345,6 +324,8 @@ fn parameter_detail(info: &mimic_analysis::ParameterInfo) -> String {
 
 /// Animation parameters, macros and expressions, where an action starts.
 fn action_names(
+    db: &dyn salsa::Database,
+    file: SourceFile,
     analysis: &ProgramAnalysis,
     root: &SyntaxNode,
     word: Option<&SyntaxToken>,
@@ -352,17 +333,23 @@ fn action_names(
     let config = &analysis.config.config;
     let mut items = Vec::new();
     let mut seen = BTreeSet::new();
-    for (i, def) in analysis.defs.iter().enumerate() {
+    let index = crate::index::timeline_index(db, file);
+    for (id, def) in analysis.definitions.list.iter() {
         if def.duplicate || !seen.insert(def.name.to_string()) {
             continue;
         }
-        let (kind, detail) = match &def.kind {
-            DefInfo::Macro { group } => {
-                let duration = analysis.program.as_ref().and_then(|p| {
-                    let range = (*group)?;
-                    p.timeline
-                        .iter()
-                        .find(|e| e.range == range && e.kind.is_group())
+        let (kind, detail) = match def.kind {
+            ItemKind::Expression => (
+                CompletionKind::Expression,
+                format!(
+                    "expression · {}",
+                    analysis.expression(id).map_or("?", |e| e.path.as_str())
+                ),
+            ),
+            _ => {
+                let duration = analysis.program().and_then(|p| {
+                    let body = analysis.macro_body(id)?;
+                    index.entries(body).first().map(|&i| &p.timeline[i])
                 });
                 let detail = match duration {
                     Some(e) => format!(
@@ -373,12 +360,7 @@ fn action_names(
                 };
                 (CompletionKind::Macro, detail)
             }
-            DefInfo::Expression { path, .. } => (
-                CompletionKind::Expression,
-                format!("expression · {}", path.as_deref().unwrap_or("?")),
-            ),
         };
-        let _ = i;
         items.push(item(&def.name, kind, Some(detail)));
     }
     for (name, info) in &config.parameters {

@@ -1,21 +1,18 @@
 //! The salsa database: inputs (file texts and their links, settings) and
-//! the core queries (parse, project configuration, analysis).
+//! the core queries (parse, line index, project configuration, expression
+//! files). The program's analysis is a set of item queries
+//! ([`crate::semantics`]) that read the program's tree through [`parse`].
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use mimic_analysis::config::{Config, ConfigError, PROJECT_FILE};
-use mimic_analysis::names::{DefKind, Use};
-use mimic_analysis::xpr::Level;
-use mimic_analysis::{
-    Diagnostic, ExpressionFile, ExpressionLoader, Name, ResolvedProgram, parse_expression_file,
-};
+use mimic_analysis::{ExpressionFile, ExpressionLoader, parse_expression_file};
 use mimic_syntax::Parse;
 
 use crate::line_index::LineIndex;
-use crate::util::node_range;
 use crate::{FileId, Settings};
 
 /// Executed queries, recorded while enabled (for tests of incrementality).
@@ -196,73 +193,12 @@ pub(crate) fn project_config(db: &dyn salsa::Database, file: SourceFile) -> Arc<
     Arc::new(result)
 }
 
-/// A definition, without syntax nodes (they cannot be shared across threads).
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Def {
-    /// Its name.
-    pub(crate) name: Name,
-    /// Byte range of the name.
-    pub(crate) name_range: (u32, u32),
-    /// Byte range of the whole definition.
-    pub(crate) range: (u32, u32),
-    /// A macro (with the range of its group) or an expression.
-    pub(crate) kind: DefInfo,
-    /// Whether an earlier definition has the same name.
-    pub(crate) duplicate: bool,
-}
-
-/// What a definition defines.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) enum DefInfo {
-    /// `def NAME { }`.
-    Macro {
-        /// Byte range of its group.
-        group: Option<(u32, u32)>,
-    },
-    /// `defxpr NAME "file"`.
-    Expression {
-        /// The file name as written.
-        path: Option<String>,
-        /// The levels read from it.
-        levels: Vec<Level>,
-    },
-}
-
-/// Everything known about one program.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub(crate) struct ProgramAnalysis {
-    /// Syntax and semantic diagnostics.
-    pub(crate) diagnostics: Vec<Diagnostic>,
-    /// The resolved program.
-    pub(crate) program: Option<ResolvedProgram>,
-    /// The definitions in source order.
-    pub(crate) defs: Vec<Def>,
-    /// The first definition of each name.
-    pub(crate) by_name: HashMap<Name, usize>,
-    /// Every use of a definition.
-    pub(crate) uses: Vec<Use>,
-    /// The expression files read.
-    pub(crate) expression_files: Vec<(String, ExpressionFile)>,
-    /// The configuration used.
-    pub(crate) config: Arc<ProjectConfig>,
-}
-
-impl ProgramAnalysis {
-    /// Whether any diagnostic is an error.
-    pub(crate) fn has_errors(&self) -> bool {
-        self.diagnostics.iter().any(Diagnostic::is_error)
-    }
-
-    /// The definition called `name`.
-    pub(crate) fn def(&self, name: &str) -> Option<(usize, &Def)> {
-        self.by_name.get(name).map(|&i| (i, &self.defs[i]))
-    }
-}
-
 /// Reads expression files through the database.
-struct DbLoader<'a> {
-    db: &'a dyn salsa::Database,
-    links: &'a Links,
+pub(crate) struct DbLoader<'a> {
+    /// The database.
+    pub(crate) db: &'a dyn salsa::Database,
+    /// The files the program reads.
+    pub(crate) links: &'a Links,
 }
 
 impl ExpressionLoader for DbLoader<'_> {
@@ -278,52 +214,6 @@ impl ExpressionLoader for DbLoader<'_> {
             .into()
         })
     }
-}
-
-/// Analyses a program (empty for other files).
-#[salsa::tracked(returns(clone))]
-pub(crate) fn analysis(db: &dyn salsa::Database, file: SourceFile) -> Arc<ProgramAnalysis> {
-    let config = project_config(db, file);
-    if file_kind(file.path(db)) != FileKind::Program {
-        return Arc::new(ProgramAnalysis {
-            config,
-            ..ProgramAnalysis::default()
-        });
-    }
-    let text = text_of(db, file);
-    let parse = parse(db, file);
-    let links = file.links(db);
-    let loader = DbLoader { db, links: &links };
-    let analysis = mimic_analysis::analyze(&text, &parse, &config.config, &loader);
-    let defs = analysis
-        .definitions
-        .list
-        .iter()
-        .map(|d| Def {
-            name: d.name.clone(),
-            name_range: d.name_range,
-            range: d.range,
-            kind: match &d.kind {
-                DefKind::Macro { group } => DefInfo::Macro {
-                    group: group.as_ref().map(|g| node_range(g.syntax())),
-                },
-                DefKind::Expression { path, levels, .. } => DefInfo::Expression {
-                    path: path.clone(),
-                    levels: levels.clone(),
-                },
-            },
-            duplicate: d.duplicate,
-        })
-        .collect();
-    Arc::new(ProgramAnalysis {
-        diagnostics: analysis.diagnostics,
-        program: analysis.program,
-        defs,
-        by_name: analysis.definitions.by_name.clone(),
-        uses: analysis.uses,
-        expression_files: analysis.expression_files,
-        config,
-    })
 }
 
 /// An expression file read on its own, with the profile of its folder.

@@ -10,8 +10,9 @@ use std::sync::Arc;
 use mimic_analysis::{Code, Diagnostic};
 
 use crate::db::{
-    self, ConfigProblem, FileKind, SourceFile, analysis, expression_file, file_kind, project_toml,
+    self, ConfigProblem, FileKind, SourceFile, expression_file, file_kind, project_toml,
 };
+use crate::semantics::analysis;
 use crate::{FileRange, IdeDiagnostic, Severity};
 
 /// Converts a diagnostic of `file`; related ranges in expression files
@@ -45,6 +46,7 @@ pub(crate) fn convert(db: &dyn salsa::Database, file: SourceFile, d: &Diagnostic
             })
             .collect(),
         unnecessary: d.code == Code::UnusedDefinition,
+        fixes: d.fixes.clone(),
     }
 }
 
@@ -70,6 +72,7 @@ fn config_problem(db: &dyn salsa::Database, problem: &ConfigProblem) -> IdeDiagn
             })
             .collect(),
         unnecessary: false,
+        fixes: Vec::new(),
     }
 }
 
@@ -88,10 +91,12 @@ pub(crate) fn diagnostics(db: &dyn salsa::Database, file: SourceFile) -> Arc<Vec
                     .map(|p| config_problem(db, p)),
             );
             out.extend(analysis.diagnostics.iter().map(|d| convert(db, file, d)));
-            if !analysis.has_errors() && analysis.config.problems.is_empty() {
-                let tracks = crate::track_check::track_check(db, file);
-                out.extend(tracks.iter().map(|d| convert(db, file, d)));
-            }
+            let tracks = crate::track_check::track_check(db, file);
+            out.extend(
+                tracks
+                    .iter()
+                    .map(|d| convert(db, file, &analysis.source_map.place_at(d))),
+            );
         }
         FileKind::Expression => {
             let config = db::project_config(db, file);
@@ -116,6 +121,7 @@ pub(crate) fn diagnostics(db: &dyn salsa::Database, file: SourceFile) -> Arc<Vec
                     help: None,
                     related: Vec::new(),
                     unnecessary: false,
+                    fixes: Vec::new(),
                 });
             }
         }

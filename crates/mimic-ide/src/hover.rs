@@ -3,20 +3,19 @@
 
 use std::fmt::Write as _;
 
-use mimic_analysis::{Curve, EntryKind, ResolvedProgram, TimelineEntry};
+use mimic_analysis::params::{ParamName, ParamSpec};
+use mimic_analysis::{
+    Curve, DefId, EntryKind, ItemKind, LineIndex, ResolvedProgram, SourceRef, TimelineEntry,
+};
 use mimic_syntax::SyntaxKind::*;
 use mimic_syntax::ast::{self, AstNode};
 use mimic_syntax::{SyntaxNode, SyntaxToken};
 
 use crate::Hover;
-use crate::db::{
-    DefInfo, FileKind, ProgramAnalysis, SourceFile, analysis, file_kind, parse, text_of,
-};
+use crate::db::{FileKind, SourceFile, file_kind, parse, text_of};
 use crate::index::TimelineIndex;
-use crate::param_docs;
-use crate::util::{
-    node_entries, node_range, secs, span, span_with_duration, token_at, token_range,
-};
+use crate::semantics::{ProgramAnalysis, analysis};
+use crate::util::{node_range, secs, span, span_with_duration, token_at, token_range};
 
 /// At most this many expansions are listed.
 const MAX_EXPANSIONS: usize = 5;
@@ -27,7 +26,6 @@ struct Ctx<'a> {
     file: SourceFile,
     analysis: &'a ProgramAnalysis,
     text: &'a str,
-    root: SyntaxNode,
     index: &'a TimelineIndex,
 }
 
@@ -47,7 +45,6 @@ pub(crate) fn hover(db: &dyn salsa::Database, file: SourceFile, offset: u32) -> 
         file,
         analysis: &analysis,
         text: &text,
-        root,
     };
     let parent = token.parent()?;
     match (token.kind(), parent.kind()) {
@@ -104,18 +101,23 @@ fn expansions(out: &mut String, entries: &[&TimelineEntry]) {
 
 /// The hover of an action or group node.
 fn node_hover(ctx: &Ctx<'_>, node: &SyntaxNode) -> Option<Hover> {
-    let range = crate::util::entry_range(node);
+    let at = ctx.analysis.node_of(node);
+    let range = at.map_or_else(
+        || node_range(node),
+        |at| ctx.analysis.source_map.node_range(at),
+    );
     let name = ast::Action::cast(node.clone())
         .and_then(|a| a.name())
         .map(|t| t.text().to_string());
-    let Some(program) = &ctx.analysis.program else {
+    let (Some(program), Some(at)) = (ctx.analysis.program(), at) else {
         return Some(untimed(range));
     };
-    let entries = node_entries(program, ctx.index, node);
-    let Some(&(first_index, first)) = entries.first() else {
+    let entries = ctx.index.entries(at);
+    let Some(&first_index) = entries.first() else {
         return Some(untimed(range));
     };
-    let list: Vec<&TimelineEntry> = entries.iter().map(|(_, e)| *e).collect();
+    let first = &program.timeline[first_index];
+    let list: Vec<&TimelineEntry> = entries.iter().map(|&i| &program.timeline[i]).collect();
     let mut out = format!(
         "{} · {}",
         entry_label(first, name.as_deref()),
@@ -123,7 +125,7 @@ fn node_hover(ctx: &Ctx<'_>, node: &SyntaxNode) -> Option<Hover> {
     );
     match first.kind {
         EntryKind::Fade | EntryKind::Oscillation | EntryKind::Keyframes => {
-            atomic_details(&mut out, program, first, node);
+            atomic_details(ctx, &mut out, program, first, at);
         }
         EntryKind::Expression => {
             expression_details(&mut out, program, first_index);
@@ -148,10 +150,11 @@ fn untimed(range: (u32, u32)) -> Hover {
 
 /// Shape, blend, profile range, curve and connect of an atomic action.
 fn atomic_details(
+    ctx: &Ctx<'_>,
     out: &mut String,
     program: &ResolvedProgram,
     entry: &TimelineEntry,
-    node: &SyntaxNode,
+    at: SourceRef,
 ) {
     let Some(index) = entry.action else {
         return;
@@ -209,12 +212,9 @@ fn atomic_details(
             match (connect, next) {
                 (true, Some(n)) => {
                     let target = &program.timeline[program.actions[*n].entry];
-                    let _ = write!(
-                        out,
-                        "\n\nconnect → line {}, fades out to {}",
-                        target.line_start,
-                        num(*to)
-                    );
+                    let lines = LineIndex::new(ctx.text);
+                    let (line, _) = ctx.analysis.source_map.entry_lines(target, &lines);
+                    let _ = write!(out, "\n\nconnect → line {line}, fades out to {}", num(*to));
                 }
                 (true, None) => {
                     let _ = write!(
@@ -240,11 +240,10 @@ fn atomic_details(
                 num(f),
                 num(1.0 / f)
             );
-            let params = mimic_analysis::params::read_params(
-                node.children().find_map(ast::ParamList::cast).as_ref(),
-            );
-            let elastic = !mimic_analysis::params::names_in(&params)
-                .contains(&mimic_analysis::params::ParamName::Duration);
+            let elastic = ctx
+                .analysis
+                .body(at.item)
+                .is_some_and(|body| body.is_elastic(at.node));
             if elastic {
                 out.push_str(" · elastic: spans to the end of its parallel");
             }
@@ -262,7 +261,7 @@ fn atomic_details(
 fn expression_details(out: &mut String, program: &ResolvedProgram, index: usize) {
     let fades: Vec<&TimelineEntry> = program.timeline[index + 1..]
         .iter()
-        .take_while(|e| e.kind == EntryKind::Fade && e.range == program.timeline[index].range)
+        .take_while(|e| e.kind == EntryKind::Fade && e.source == program.timeline[index].source)
         .collect();
     if fades.is_empty() {
         out.push_str("\n\nthe expression sets no parameter");
@@ -301,53 +300,47 @@ fn def_text(text: &str, range: (u32, u32)) -> String {
 fn def_expansions<'a>(
     ctx: &Ctx<'a>,
     program: &'a ResolvedProgram,
-    id: usize,
+    id: DefId,
 ) -> Vec<&'a TimelineEntry> {
-    let def = &ctx.analysis.defs[id];
-    match &def.kind {
-        DefInfo::Macro { group: Some(group) } => ctx
-            .index
-            .at(program, *group, &[EntryKind::Sequence, EntryKind::Parallel])
-            .map(|(_, e)| e)
-            .collect(),
-        DefInfo::Macro { group: None } => Vec::new(),
-        DefInfo::Expression { .. } => {
-            let mut out = Vec::new();
-            for u in ctx.analysis.uses.iter().filter(|u| u.def == id) {
-                let action = token_at(&ctx.root, u.range.0).and_then(|t| t.parent());
-                if let Some(action) = action {
-                    out.extend(
-                        ctx.index
-                            .at(program, node_range(&action), &[EntryKind::Expression])
-                            .map(|(_, e)| e),
-                    );
-                }
-            }
+    let analysis = ctx.analysis;
+    let entries = |at: SourceRef| ctx.index.entries(at).iter().map(|&i| &program.timeline[i]);
+    match analysis.definitions.list[id].kind {
+        ItemKind::Expression => {
+            let mut out: Vec<&TimelineEntry> = analysis
+                .uses
+                .uses
+                .iter()
+                .filter(|u| u.def == id)
+                .flat_map(|u| entries(u.at))
+                .collect();
             out.sort_by_key(|e| (e.start, e.end));
             out
         }
+        _ => analysis
+            .macro_body(id)
+            .map_or_else(Vec::new, |at| entries(at).collect()),
     }
 }
 
 /// The hover of a definition (its name, or its text outside any action).
 fn def_hover(ctx: &Ctx<'_>, node: &SyntaxNode, range: (u32, u32)) -> Option<Hover> {
-    let def_range = node_range(node);
-    let id = ctx
+    let id = ctx.analysis.def_with_range(node_range(node))?;
+    let def = &ctx.analysis.definitions.list[id];
+    let uses = ctx
         .analysis
-        .defs
+        .uses
+        .uses
         .iter()
-        .position(|d| d.range == def_range)?;
-    let def = &ctx.analysis.defs[id];
-    let uses = ctx.analysis.uses.iter().filter(|u| u.def == id).count();
+        .filter(|u| u.def == id)
+        .count();
     let kind = match def.kind {
-        DefInfo::Macro { .. } => "macro",
-        DefInfo::Expression { .. } => "expression",
+        ItemKind::Expression => "expression",
+        _ => "macro",
     };
     let mut out = format!("**{kind}** `{}`", def.name);
     let entries = ctx
         .analysis
-        .program
-        .as_ref()
+        .program()
         .map(|p| def_expansions(ctx, p, id))
         .unwrap_or_default();
     if let Some(first) = entries.first() {
@@ -362,11 +355,16 @@ fn def_hover(ctx: &Ctx<'_>, node: &SyntaxNode, range: (u32, u32)) -> Option<Hove
             n => format!("used {n} times"),
         }
     );
-    if let DefInfo::Expression { levels, .. } = &def.kind {
+    if let Some(expression) = ctx.analysis.expression(id) {
         levels_table(
             &mut out,
-            levels.iter().map(|l| (l.parameter.as_str(), l.level)),
+            expression
+                .levels
+                .iter()
+                .map(|l| (l.parameter.as_str(), l.level)),
         );
+    } else if def.kind == ItemKind::Expression {
+        levels_table(&mut out, std::iter::empty());
     }
     if entries.len() == 1 {
         let _ = write!(
@@ -402,17 +400,27 @@ fn use_hover(ctx: &Ctx<'_>, name: &SyntaxToken, action: &SyntaxNode) -> Option<H
     let (id, def) = ctx.analysis.def(name.text())?;
     let mut hover = node_hover(ctx, action)?;
     hover.range = token_range(name);
-    let _ = write!(hover.markdown, "\n\n{}", def_text(ctx.text, def.range));
-    if let DefInfo::Expression { levels, .. } = &def.kind
-        && ctx.analysis.program.is_none()
-    {
+    let _ = write!(
+        hover.markdown,
+        "\n\n{}",
+        def_text(ctx.text, ctx.analysis.def_range(id))
+    );
+    if def.kind == ItemKind::Expression && ctx.analysis.program().is_none() {
+        let levels = ctx.analysis.expression(id).map_or(&[][..], |e| &e.levels);
         levels_table(
             &mut hover.markdown,
             levels.iter().map(|l| (l.parameter.as_str(), l.level)),
         );
     }
-    let _ = id;
     Some(hover)
+}
+
+/// The hover text of a parameter name, from the vocabulary's table.
+fn param_markdown(spec: &ParamSpec) -> String {
+    format!(
+        "**{}** (parameter)\n\n{}\n\n{}\n\nAllowed on {}.",
+        spec.word, spec.docs.summary, spec.docs.usage, spec.docs.allowed
+    )
 }
 
 /// The hover of a parameter name or a constant inside `< >`.
@@ -420,8 +428,8 @@ fn param_hover(ctx: &Ctx<'_>, token: &SyntaxToken, param: &SyntaxNode) -> Option
     let param = ast::Param::cast(param.clone())?;
     let range = token_range(token);
     if param.name().as_ref() == Some(token) {
-        let markdown = match param_docs::doc(token.text()) {
-            Some(doc) => param_docs::markdown(doc),
+        let markdown = match ParamName::from_word(token.text()) {
+            Some(name) => param_markdown(name.spec()),
             None => format!("`{}` is not a parameter name", token.text()),
         };
         return Some(Hover { range, markdown });
@@ -475,7 +483,7 @@ fn main_hover(ctx: &Ctx<'_>, main: &SyntaxNode) -> Option<Hover> {
     let range = ast::Main::cast(main.clone())
         .and_then(|m| m.main_kw())
         .map_or_else(|| node_range(main), |t| token_range(&t));
-    let markdown = match &ctx.analysis.program {
+    let markdown = match ctx.analysis.program() {
         Some(program) => {
             let mut out = format!("**main** · T = {}", secs(program.duration));
             if let Some(group) = program.timeline.first() {

@@ -20,82 +20,75 @@ fn check(spec: &str, expected: Expect) {
     expected.assert_eq(&actual);
 }
 
-const TABLE2: &str = include_str!("../../../examples/paper-table2.mimic");
-
-fn table2_at(needle: &str, shift: usize) -> String {
-    let at = TABLE2.find(needle).unwrap() + shift;
-    format!("{}$0{}", &TABLE2[..at], &TABLE2[at..])
-}
-
 #[test]
 fn parallel_group() {
     check(
-        &table2_at("[\n    eyelid_right <min=0.325", 0),
+        "main {\n  $0[\n    brow <min=0.3, max=0.4, period=5>;\n    jaw <in=2, hold=3, value=0.5>;\n  ]\n}",
         expect![[r#"
-        (9, 752) "[\n    eyelid_right <min=0.325,"
-        **parallel** · 0 s → 132 s (132 s)"#]],
+            (9, 88) "[\n    brow <min=0.3, max=0.4, "
+            **parallel** · 0 s → 5 s (5 s)"#]],
     );
 }
 
 #[test]
 fn connecting_fade() {
     check(
-        &table2_at("jaw <in=5,hold=15,exp", 0),
+        "main {\n  $0jaw <in=5,hold=15,exp,out=10,value=0.1,connect>;\n  jaw <in=5,value=0.2>;\n}",
         expect![[r#"
-        (76, 124) "jaw <in=5,hold=15,exp,out=10,v"
-        **fade** `jaw` · 0 s → 30 s (30 s)
+            (9, 57) "jaw <in=5,hold=15,exp,out=10,v"
+            **fade** `jaw` · 0 s → 30 s (30 s)
 
-        shape `exp` · blend `add` · `jaw`: no range, rest 0
+            shape `exp` · blend `add` · `jaw`: no range, rest 0
 
-        fade in 5 s · hold 15 s · fade out 10 s · level 0 → 0.1 → 0.2
+            fade in 5 s · hold 15 s · fade out 10 s · level 0 → 0.1 → 0.2
 
-        connect → line 6, fades out to 0.2"#]],
+            connect → line 3, fades out to 0.2"#]],
     );
 }
 
 #[test]
 fn connect_target() {
     check(
-        &table2_at("jaw <in=10,hold=10,exp,out=5", 1),
+        "main {\n  jaw <in=1,value=0.1,connect>;\n  j$0aw <in=10,hold=10,exp,out=5,value=0.1,connect>;\n  jaw <in=1,value=0.05>;\n}",
         expect![[r#"
-        (496, 544) "jaw <in=10,hold=10,exp,out=5,v"
-        **fade** `jaw` · 97 s → 122 s (25 s)
+            (41, 89) "jaw <in=10,hold=10,exp,out=5,v"
+            **fade** `jaw` · 1 s → 26 s (25 s)
 
-        shape `exp` · blend `add` · `jaw`: no range, rest 0
+            shape `exp` · blend `add` · `jaw`: no range, rest 0
 
-        fade in 10 s · hold 10 s · fade out 5 s · level 0.1 → 0.1 → 0.05
+            fade in 10 s · hold 10 s · fade out 5 s · level 0.1 → 0.1 → 0.05
 
-        connect target (flat fade-in)
+            connect target (flat fade-in)
 
-        connect → line 21, fades out to 0.05"#]],
+            connect → line 4, fades out to 0.05"#]],
     );
 }
 
 #[test]
 fn elastic_oscillation() {
     check(
-        &table2_at("eyelid_right <min=0.325", 2),
+        "main [\n  ey$0elid_right <min=0.325,max=0.375,period=5>;\n  jaw <in=132, value=1>;\n]",
         expect![[r#"
-        (15, 63) "eyelid_right <min=0.325,max=0."
-        **oscillation** `eyelid_right` · 0 s → 132 s (132 s)
+            (9, 53) "eyelid_right <min=0.325,max=0."
+            **oscillation** `eyelid_right` · 0 s → 132 s (132 s)
 
-        shape `sin` · blend `add` · `eyelid_right`: no range, rest 0
+            shape `sin` · blend `add` · `eyelid_right`: no range, rest 0
 
-        between 0.325 and 0.375 · 0.2 Hz (period 5 s) · elastic: spans to the end of its parallel"#]],
+            between 0.325 and 0.375 · 0.2 Hz (period 5 s) · elastic: spans to the end of its parallel"#]],
     );
 }
 
 #[test]
 fn keyframes() {
     check(
-        &table2_at("( 0   37;", 3),
+        "main {\n  jaw <in=35, value=0.5>;\n  eyelid_right ( 0 $0  37;\n    0.5 0.3; )\n}",
         expect![[r#"
-        (222, 278) "eyelid_right ( 0   37;\n       "
-        **keyframes** `eyelid_right` · 35 s → 72 s (37 s)
+            (35, 72) "eyelid_right ( 0   37;\n    0.5"
+            **keyframes** `eyelid_right` · 35 s → 72 s (37 s)
 
-        shape `linear` · blend `add` · `eyelid_right`: no range, rest 0
+            shape `linear` · blend `add` · `eyelid_right`: no range, rest 0
 
-        2 keyframes · active 35 s → 72 s"#]],
+            2 keyframes · active 35 s → 72 s"#]],
     );
 }
 
@@ -209,14 +202,14 @@ fn expression_use_and_file() {
 #[test]
 fn main_keyword() {
     check(
-        &table2_at("main", 1),
+        "m$0ain {\n  jaw <in=1, value=0.5>;\n  [ jaw <in=2, value=0.2>; brow <min=0, max=1, period=2>; ]\n}",
         expect![[r#"
-        (0, 4) "main"
-        **main** · T = 262 s
+            (0, 4) "main"
+            **main** · T = 3 s
 
-        sequence · 0 s → 262 s (262 s)
+            sequence · 0 s → 3 s (3 s)
 
-        19 atomic actions on 2 parameters"#]],
+            3 atomic actions on 2 parameters"#]],
     );
 }
 

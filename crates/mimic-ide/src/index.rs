@@ -1,94 +1,153 @@
-//! An index of the timeline by text range, built once per revision for the
-//! features that look up the entries of many actions (lenses, inlay hints,
-//! symbols, hover).
+//! An index of the timeline by the node each entry comes from, built once
+//! per resolved program for the features that look up the entries of many
+//! actions (lenses, inlay hints, symbols, hover). Position-free like the
+//! program: it is not rebuilt when an edit only moves text.
 
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use mimic_analysis::{EntryKind, ResolvedProgram, TimelineEntry};
+use mimic_analysis::item::item_index;
+use mimic_analysis::{EntryKind, ResolvedProgram, SourceMap, SourceRef, TimelineEntry};
 
-use crate::db::{SourceFile, analysis};
+use crate::db::SourceFile;
+use crate::semantics::{item_keys, lower_item, resolved};
+use crate::util::spans_summary;
 
-/// The timeline entries of a program by the text they come from.
+/// At most this many expansions of one text are listed in its lens.
+const LENS_SPANS: usize = 3;
+/// At most this many expansions of one action are shown in its hint.
+const HINT_SPANS: usize = 2;
+
+/// The entries of one action or group of the source, with every
+/// expansion, and their summaries.
+#[derive(Debug, PartialEq, Eq)]
+pub(crate) struct TextEntries {
+    /// The node.
+    pub(crate) source: SourceRef,
+    /// The entries' kind.
+    pub(crate) kind: EntryKind,
+    /// The entries, in timeline order.
+    pub(crate) entries: Vec<usize>,
+    /// The lens title: `0 s → 10 s · 20 s → 30 s · +2 more`.
+    pub(crate) lens: String,
+    /// The inlay hint label: ` ⟨0 s → 10 s · +1 more⟩`.
+    pub(crate) hint: String,
+}
+
+/// The timeline entries of a program by the node they come from.
 #[derive(Debug, Default, PartialEq, Eq)]
 pub(crate) struct TimelineIndex {
-    /// Entry indices by text range, in timeline order.
-    by_range: HashMap<(u32, u32), Vec<usize>>,
-    /// One group per action or group of the source with every expansion,
-    /// in source order; the program's own group and the fades of
-    /// expression uses are left out.
-    by_text: Vec<Vec<usize>>,
+    /// Entry indices of each node's own entries (an expression use's, not
+    /// its fades'), in timeline order.
+    by_node: HashMap<SourceRef, Vec<usize>>,
+    /// Every node but the program's own group, in source order.
+    texts: Vec<TextEntries>,
+    /// The texts of atomic actions and uses (never nested in each other,
+    /// so their ends are in source order too), by index into `texts`.
+    leaves: Vec<usize>,
 }
 
 impl TimelineIndex {
-    /// Indexes the timeline of `program`.
-    pub(crate) fn new(program: &ResolvedProgram) -> TimelineIndex {
-        let mut by_range: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+    /// Indexes the timeline of `program`; `order` gives each node's place
+    /// in the source (item, then anchors).
+    pub(crate) fn new(
+        program: &ResolvedProgram,
+        order: &dyn Fn(SourceRef) -> (usize, u32, std::cmp::Reverse<u32>),
+    ) -> TimelineIndex {
+        let mut by_node: HashMap<SourceRef, Vec<usize>> = HashMap::new();
+        let mut slot: HashMap<SourceRef, usize> = HashMap::new();
+        let mut groups: Vec<(SourceRef, EntryKind, Vec<usize>)> = Vec::new();
+        let mut expression: Option<SourceRef> = None;
         for (i, entry) in program.timeline.iter().enumerate() {
-            by_range.entry(entry.range).or_default().push(i);
-        }
-        let mut by_text: Vec<Vec<usize>> = Vec::new();
-        let mut slot: HashMap<((u32, u32), EntryKind), usize> = HashMap::new();
-        let mut expression: Option<(u32, u32)> = None;
-        for (i, entry) in program.timeline.iter().enumerate().skip(1) {
             if entry.kind == EntryKind::Expression {
-                expression = Some(entry.range);
-            } else if entry.kind == EntryKind::Fade && expression == Some(entry.range) {
+                expression = Some(entry.source);
+            } else if entry.kind == EntryKind::Fade && expression == Some(entry.source) {
                 continue;
             }
-            match slot.get(&(entry.range, entry.kind)) {
-                Some(&s) => by_text[s].push(i),
+            by_node.entry(entry.source).or_default().push(i);
+            if i == 0 {
+                continue;
+            }
+            match slot.get(&entry.source) {
+                Some(&s) => groups[s].2.push(i),
                 None => {
-                    slot.insert((entry.range, entry.kind), by_text.len());
-                    by_text.push(vec![i]);
+                    slot.insert(entry.source, groups.len());
+                    groups.push((entry.source, entry.kind, vec![i]));
                 }
             }
         }
-        let timeline = &program.timeline;
-        by_text.sort_by_key(|g| {
-            (
-                timeline[g[0]].range.0,
-                std::cmp::Reverse(timeline[g[0]].range.1),
-            )
-        });
-        TimelineIndex { by_range, by_text }
-    }
-
-    /// The entries of the text `range` of `kinds`, one per expansion.
-    pub(crate) fn at<'a>(
-        &'a self,
-        program: &'a ResolvedProgram,
-        range: (u32, u32),
-        kinds: &'a [EntryKind],
-    ) -> impl Iterator<Item = (usize, &'a TimelineEntry)> + 'a {
-        self.by_range
-            .get(&range)
+        groups.sort_by_cached_key(|g| order(g.0));
+        let entries = |ids: &[usize]| -> Vec<&TimelineEntry> {
+            ids.iter().map(|&i| &program.timeline[i]).collect()
+        };
+        let texts: Vec<TextEntries> = groups
             .into_iter()
-            .flatten()
-            .map(|&i| (i, &program.timeline[i]))
-            .filter(move |(_, e)| kinds.contains(&e.kind))
+            .map(|(source, kind, ids)| {
+                let list = entries(&ids);
+                TextEntries {
+                    source,
+                    kind,
+                    lens: spans_summary(&list, LENS_SPANS, " · "),
+                    hint: format!(" ⟨{}⟩", spans_summary(&list, HINT_SPANS, " · ")),
+                    entries: ids,
+                }
+            })
+            .collect();
+        let leaves = (0..texts.len())
+            .filter(|&i| !texts[i].kind.is_group())
+            .collect();
+        TimelineIndex {
+            by_node,
+            texts,
+            leaves,
+        }
     }
 
-    /// The entries grouped by text (see [`TimelineIndex::by_text`]).
-    pub(crate) fn by_text<'a>(
+    /// The entries of node `at` (an expression use's own, not its fades),
+    /// one per expansion.
+    pub(crate) fn entries(&self, at: SourceRef) -> &[usize] {
+        self.by_node.get(&at).map_or(&[], Vec::as_slice)
+    }
+
+    /// Every node but the program's group, in source order.
+    pub(crate) fn texts(&self) -> &[TextEntries] {
+        &self.texts
+    }
+
+    /// The atomic actions and uses whose text ends within `range`.
+    pub(crate) fn leaves_ending_in<'a>(
         &'a self,
-        program: &'a ResolvedProgram,
-    ) -> impl Iterator<Item = Vec<&'a TimelineEntry>> + 'a {
-        self.by_text
+        map: &'a SourceMap,
+        range: (u32, u32),
+    ) -> impl Iterator<Item = (&'a TextEntries, u32)> + 'a {
+        let end = |i: usize| map.node_range(self.texts[i].source).1;
+        let first = self.leaves.partition_point(|&i| end(i) < range.0);
+        self.leaves[first..]
             .iter()
-            .map(|g| g.iter().map(|&i| &program.timeline[i]).collect())
+            .map(move |&i| (&self.texts[i], end(i)))
+            .take_while(move |&(_, e)| e <= range.1)
     }
 }
 
 /// The timeline index of a program (empty without a program).
 #[salsa::tracked(returns(clone))]
 pub(crate) fn timeline_index(db: &dyn salsa::Database, file: SourceFile) -> Arc<TimelineIndex> {
-    let analysis = analysis(db, file);
-    Arc::new(
-        analysis
-            .program
-            .as_ref()
-            .map(TimelineIndex::new)
-            .unwrap_or_default(),
-    )
+    let timed = resolved(db, file);
+    let Some(program) = &timed.program else {
+        return Arc::new(TimelineIndex::default());
+    };
+    let keys = item_keys(db, file);
+    let maps: Vec<_> = keys
+        .iter()
+        .map(|k| Arc::clone(&lower_item(db, file, k.clone()).source_map))
+        .collect();
+    let order = |at: SourceRef| {
+        let index = item_index(at.item);
+        let (a, b) = maps
+            .get(index)
+            .and_then(|m| m.nodes.get(at.node).copied())
+            .unwrap_or_default();
+        (index, a, std::cmp::Reverse(b))
+    };
+    Arc::new(TimelineIndex::new(program, &order))
 }

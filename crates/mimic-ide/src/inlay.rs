@@ -2,12 +2,11 @@
 //! use and expression use (every expansion of it, up to a few).
 
 use crate::InlayHint;
-use crate::db::{SourceFile, Workspace, analysis};
+use crate::db::{SourceFile, Workspace};
+use crate::semantics::analysis;
 
-/// At most this many expansions of one action are shown.
-const MAX_SPANS: usize = 2;
-
-/// The hints of the actions whose text ends within `range`.
+/// The hints of the actions whose text ends within `range` (found by
+/// binary search: the cost is that of the hints shown).
 pub(crate) fn inlay_hints(
     db: &dyn salsa::Database,
     file: SourceFile,
@@ -17,17 +16,15 @@ pub(crate) fn inlay_hints(
         return Vec::new();
     }
     let analysis = analysis(db, file);
-    let Some(program) = &analysis.program else {
+    if analysis.program().is_none() {
         return Vec::new();
-    };
+    }
     let index = crate::index::timeline_index(db, file);
     index
-        .by_text(program)
-        .filter(|group| !group[0].kind.is_group())
-        .filter(|group| range.0 <= group[0].range.1 && group[0].range.1 <= range.1)
-        .map(|group| InlayHint {
-            offset: group[0].range.1,
-            label: format!(" ⟨{}⟩", crate::lenses::spans(&group, MAX_SPANS)),
+        .leaves_ending_in(&analysis.source_map, range)
+        .map(|(text, end)| InlayHint {
+            offset: end,
+            label: text.hint.clone(),
         })
         .collect()
 }

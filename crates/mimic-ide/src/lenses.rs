@@ -1,26 +1,20 @@
 //! Code lenses: the resolved times of every group and action, and the
 //! program's length with a command to compile it.
 
-use mimic_analysis::TimelineEntry;
 use mimic_syntax::ast::AstNode;
 use serde_json::json;
 
-use crate::db::{SourceFile, analysis, parse};
+use crate::db::{SourceFile, parse};
+use crate::semantics::analysis;
 use crate::util::{node_range, token_range};
 use crate::{CodeLens, LensCommand};
 
-/// At most this many expansions of one text are listed in its lens.
-const MAX_SPANS: usize = 3;
-
-/// `0 s → 10 s · 20 s → 30 s · +2 more`.
-pub(crate) fn spans(entries: &[&TimelineEntry], max: usize) -> String {
-    crate::util::spans_summary(entries, max, " · ")
-}
-
-/// The lenses of a program.
+/// The lenses of a program: its length on `main`, then the times of every
+/// action and group (from the timeline index, so only their places are
+/// computed per request).
 pub(crate) fn code_lenses(db: &dyn salsa::Database, file: SourceFile) -> Vec<CodeLens> {
     let analysis = analysis(db, file);
-    let Some(program) = &analysis.program else {
+    let Some(program) = analysis.program() else {
         return Vec::new();
     };
     let mut lenses = Vec::new();
@@ -43,13 +37,11 @@ pub(crate) fn code_lenses(db: &dyn salsa::Database, file: SourceFile) -> Vec<Cod
         });
     }
     let index = crate::index::timeline_index(db, file);
-    for group in index.by_text(program) {
-        lenses.push(CodeLens {
-            range: group[0].range,
-            title: spans(&group, MAX_SPANS),
-            command: None,
-        });
-    }
+    lenses.extend(index.texts().iter().map(|text| CodeLens {
+        range: analysis.source_map.node_range(text.source),
+        title: text.lens.clone(),
+        command: None,
+    }));
     lenses
 }
 

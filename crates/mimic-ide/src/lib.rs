@@ -23,11 +23,14 @@
 //! text is an input like any other, so editing it updates the diagnostics of
 //! the programs below it. [`Settings`] override it (profile, rate, defines).
 //!
-//! Queries: `parse(file)` → `analysis(file)` → `diagnostics(file)`, with
-//! `project_config(file)` and `track_check(file)` (clamping warnings) on the
-//! side. Features are functions of the database in their own modules.
-
-#![warn(missing_docs)]
+//! Queries: `parse(file)` → the item queries of `semantics.rs` (each
+//! definition and `main` lowered and laid out on its own, position-free,
+//! memoised per item) → `resolved(file)` (pass two) → `analysis(file)`
+//! (everything placed in the text) → `diagnostics(file)`, with
+//! `project_config(file)` and `track_check(file)` (clamping warnings) on
+//! the side; docs/architecture.md lists what each depends on and what an
+//! edit re-runs. Features are functions of the database in their own
+//! modules.
 
 mod api;
 mod assists;
@@ -40,15 +43,16 @@ mod host;
 mod hover;
 mod index;
 mod inlay;
+mod item_syntax;
 mod lenses;
 mod line_index;
 mod navigation;
 mod output;
-mod param_docs;
 mod program_view;
 mod rename;
 mod selection;
 mod semantic_tokens;
+mod semantics;
 mod symbols;
 mod track_check;
 mod util;
@@ -59,7 +63,7 @@ mod fixture;
 pub use format::format_text;
 pub use host::{AnalysisHost, Cancellable, Cancelled, Snapshot};
 pub use line_index::{LineIndex, PositionEncoding};
-pub use mimic_analysis::{Decimal, Overrides};
+pub use mimic_analysis::{Decimal, Fix, Overrides, ParamFill};
 pub use mimic_syntax::Code;
 pub use output::ExportFormat;
 pub use program_view::ProgramView;
@@ -125,6 +129,8 @@ pub struct IdeDiagnostic {
     pub related: Vec<(FileRange, String)>,
     /// Whether the range is unnecessary code (an unused definition).
     pub unnecessary: bool,
+    /// What would fix it, as data (the quick fixes are built from it).
+    pub fixes: Vec<Fix>,
 }
 
 /// The text shown when hovering.

@@ -5,32 +5,38 @@
 use mimic_syntax::SyntaxKind::*;
 use mimic_syntax::ast;
 
-use crate::db::{FileKind, ProgramAnalysis, SourceFile, analysis, file_kind, parse, text_of};
+use mimic_analysis::DefId;
+
+use crate::db::{FileKind, SourceFile, file_kind, parse, text_of};
+use crate::semantics::{ProgramAnalysis, analysis};
 use crate::util::{token_at, token_range};
 use crate::{FileRange, Highlight, NavigationTarget};
 
-/// The definition named at `offset` (its index), from its name or a use.
+/// The definition named at `offset`, from its name or a use.
 pub(crate) fn def_at(
     analysis: &ProgramAnalysis,
     root: &mimic_syntax::SyntaxNode,
     offset: u32,
-) -> Option<usize> {
+) -> Option<DefId> {
     let token = token_at(root, offset)?;
     if token.kind() != IDENT {
         return None;
     }
     let range = token_range(&token);
-    if let Some(i) = analysis.defs.iter().position(|d| d.name_range == range) {
+    let item = analysis.items.at_offset(range.0)?;
+    if let Some(def) = analysis.definitions.of_item(item)
+        && analysis.source_map.name_range(item) == Some(range)
+    {
         // A duplicate definition stands for the first one of its name.
-        return analysis
-            .def(&analysis.defs[i].name)
-            .map(|(first, _)| first)
-            .or(Some(i));
+        let name = &analysis.definitions.list[def].name;
+        return analysis.def(name).map(|(first, _)| first).or(Some(def));
     }
+    let action = analysis.node_of(&token.parent()?)?;
     analysis
         .uses
+        .uses
         .iter()
-        .find(|u| u.range == range)
+        .find(|u| u.at == action)
         .map(|u| u.def)
 }
 
@@ -46,11 +52,10 @@ pub(crate) fn goto_definition(
     let root = parse(db, file).syntax_node();
     let analysis = analysis(db, file);
     if let Some(id) = def_at(&analysis, &root, offset) {
-        let def = &analysis.defs[id];
         return vec![NavigationTarget {
             file: file.id(db),
-            full_range: def.range,
-            focus_range: def.name_range,
+            full_range: analysis.def_range(id),
+            focus_range: analysis.def_name_range(id),
         }];
     }
     let Some(token) = token_at(&root, offset) else {
@@ -108,20 +113,22 @@ fn constant_definition(
 }
 
 /// The occurrences of definition `id`: `(range, is the definition)`.
-fn occurrences(analysis: &ProgramAnalysis, id: usize) -> Vec<((u32, u32), bool)> {
-    let name = &analysis.defs[id].name;
+pub(crate) fn occurrences(analysis: &ProgramAnalysis, id: DefId) -> Vec<((u32, u32), bool)> {
+    let name = &analysis.definitions.list[id].name;
     let mut out: Vec<((u32, u32), bool)> = analysis
-        .defs
+        .definitions
+        .list
         .iter()
-        .filter(|d| d.name == *name)
-        .map(|d| (d.name_range, true))
+        .filter(|(_, d)| d.name == *name)
+        .map(|(def, _)| (analysis.def_name_range(def), true))
         .collect();
     out.extend(
         analysis
             .uses
+            .uses
             .iter()
             .filter(|u| u.def == id)
-            .map(|u| (u.range, false)),
+            .map(|u| (analysis.use_range(u), false)),
     );
     out.sort();
     out

@@ -1,19 +1,23 @@
 //! The outputs of a program: tracks, timeline, plot (for editor commands).
 
-use mimic_analysis::{Code, Diagnostic, ResolvedProgram};
+use std::sync::Arc;
+
+use mimic_analysis::{Code, Diagnostic, LineIndex, TimelineEntry};
 use mimic_tracks::output::{Format, write_timeline_json, write_timeline_text, write_tracks};
 use mimic_tracks::report::error_diagnostic;
 use mimic_tracks::{Options, Tracks};
 
 use crate::IdeDiagnostic;
-use crate::db::{SourceFile, analysis};
+use crate::db::{SourceFile, text_of};
 use crate::diagnostics::convert;
+use crate::semantics::{ProgramAnalysis, analysis};
 
-/// The resolved program of a file without errors, or its errors.
+/// The analysis of a file without errors, with its program, or its
+/// errors.
 fn program(
     db: &dyn salsa::Database,
     file: SourceFile,
-) -> Result<(ResolvedProgram, Options), Vec<IdeDiagnostic>> {
+) -> Result<(Arc<ProgramAnalysis>, Options), Vec<IdeDiagnostic>> {
     let all = crate::diagnostics::diagnostics(db, file);
     let errors: Vec<IdeDiagnostic> = all
         .iter()
@@ -24,33 +28,57 @@ fn program(
         return Err(errors);
     }
     let analysis = analysis(db, file);
-    match &analysis.program {
-        Some(program) => Ok((
-            program.clone(),
-            Options::from_config(&analysis.config.config),
-        )),
-        None => Err(vec![convert(
-            db,
-            file,
-            &Diagnostic::error(
-                Code::NoProgram,
-                (0, 0),
-                "this file has no program to compile",
-            ),
-        )]),
+    match analysis.program() {
+        Some(_) => {
+            let options = Options::from_config(&analysis.config.config);
+            Ok((analysis, options))
+        }
+        None => Err(no_program(db, file)),
     }
+}
+
+/// The error of a file without a program.
+fn no_program(db: &dyn salsa::Database, file: SourceFile) -> Vec<IdeDiagnostic> {
+    vec![convert(
+        db,
+        file,
+        &Diagnostic::error(
+            Code::NoProgram,
+            (0, 0),
+            "this file has no program to compile",
+        ),
+    )]
 }
 
 /// The tracks of a program.
 fn tracks(
     db: &dyn salsa::Database,
     file: SourceFile,
-) -> Result<(ResolvedProgram, Tracks), Vec<IdeDiagnostic>> {
-    let (program, options) = program(db, file)?;
-    match mimic_tracks::compile(&program, &options) {
-        Ok(tracks) => Ok((program, tracks)),
-        Err(error) => Err(vec![convert(db, file, &error_diagnostic(&program, &error))]),
+) -> Result<(Arc<ProgramAnalysis>, Tracks), Vec<IdeDiagnostic>> {
+    let (analysis, options) = program(db, file)?;
+    let Some(program) = analysis.program() else {
+        return Err(no_program(db, file));
+    };
+    match mimic_tracks::compile(program, &options) {
+        Ok(tracks) => Ok((analysis, tracks)),
+        Err(error) => {
+            let placed = analysis
+                .source_map
+                .place_at(&error_diagnostic(program, &error));
+            Err(vec![convert(db, file, &placed)])
+        }
     }
+}
+
+/// The source lines of the timeline entries of `analysis` (spec 8).
+fn entry_lines(
+    db: &dyn salsa::Database,
+    file: SourceFile,
+    analysis: &ProgramAnalysis,
+) -> impl Fn(&TimelineEntry) -> (u32, u32) {
+    let lines = LineIndex::new(&text_of(db, file));
+    let map = analysis.source_map.clone();
+    move |entry| map.entry_lines(entry, &lines)
 }
 
 /// Bytes written by an output function, as text.
@@ -61,15 +89,9 @@ fn written(
     let result = write(&mut out);
     match result {
         Ok(()) => Ok(String::from_utf8_lossy(&out).into_owned()),
-        Err(error) => Err(vec![IdeDiagnostic {
-            range: (0, 0),
-            severity: crate::Severity::Error,
-            code: Code::OutputFailed,
-            message: format!("the output could not be written: {error}"),
-            help: None,
-            related: Vec::new(),
-            unnecessary: false,
-        }]),
+        Err(error) => Err(vec![output_failed(format!(
+            "the output could not be written: {error}"
+        ))]),
     }
 }
 
@@ -135,7 +157,12 @@ pub(crate) fn export(
         Ok(Err(error)) => format!("the output could not be written: {error}"),
         Err(error) => error.message,
     };
-    Err(vec![IdeDiagnostic {
+    Err(vec![output_failed(message)])
+}
+
+/// The error of an output that could not be produced (E0900).
+fn output_failed(message: String) -> IdeDiagnostic {
+    IdeDiagnostic {
         range: (0, 0),
         severity: crate::Severity::Error,
         code: Code::OutputFailed,
@@ -143,7 +170,8 @@ pub(crate) fn export(
         help: None,
         related: Vec::new(),
         unnecessary: false,
-    }])
+        fixes: Vec::new(),
+    }
 }
 
 /// `mimic timeline`, as JSON or as indented text.
@@ -152,12 +180,16 @@ pub(crate) fn timeline(
     file: SourceFile,
     json: bool,
 ) -> Result<String, Vec<IdeDiagnostic>> {
-    let (program, _) = program(db, file)?;
+    let (analysis, _) = program(db, file)?;
+    let Some(program) = analysis.program() else {
+        return Err(no_program(db, file));
+    };
+    let lines = entry_lines(db, file, &analysis);
     written(|out| {
         if json {
-            write_timeline_json(&program, out)
+            write_timeline_json(program, &lines, out)
         } else {
-            write_timeline_text(&program, out)
+            write_timeline_text(program, &lines, out)
         }
     })
 }
@@ -167,18 +199,13 @@ pub(crate) fn plot_svg(
     db: &dyn salsa::Database,
     file: SourceFile,
 ) -> Result<String, Vec<IdeDiagnostic>> {
-    let (program, tracks) = tracks(db, file)?;
-    mimic_tracks::plot::render_svg(&program, &tracks, false).map_err(|why| {
-        vec![IdeDiagnostic {
-            range: (0, 0),
-            severity: crate::Severity::Error,
-            code: Code::OutputFailed,
-            message: format!("the plot could not be drawn: {why}"),
-            help: None,
-            related: Vec::new(),
-            unnecessary: false,
-        }]
-    })
+    let (analysis, tracks) = tracks(db, file)?;
+    let Some(program) = analysis.program() else {
+        return Err(no_program(db, file));
+    };
+    let lines = entry_lines(db, file, &analysis);
+    mimic_tracks::plot::render_svg(program, &tracks, false, &|e| lines(e).0)
+        .map_err(|why| vec![output_failed(format!("the plot could not be drawn: {why}"))])
 }
 
 #[cfg(test)]
@@ -207,6 +234,12 @@ mod tests {
         assert!(text.starts_with("program: 0 s → 262 s"), "{text}");
         let svg = snap.plot_svg(f.file).unwrap().unwrap();
         assert!(svg.contains("<svg"));
+        let ranges = snap.entry_ranges(f.file).unwrap();
+        assert_eq!(ranges.len(), 28);
+        assert_eq!(
+            &f.text[ranges[1].0 as usize..ranges[1].1 as usize][..1],
+            "["
+        );
     }
 
     #[test]

@@ -7,7 +7,10 @@ use std::sync::Arc;
 use mimic_analysis::{Name, ParameterInfo, ResolvedProgram};
 use mimic_tracks::Options;
 
-use crate::db::{analysis, text_of};
+use mimic_analysis::ItemKind;
+
+use crate::db::text_of;
+use crate::semantics::analysis;
 use crate::{Cancellable, FileId, IdeDiagnostic, Severity, Snapshot};
 
 /// A program at one revision, for previews that draw it.
@@ -27,6 +30,11 @@ pub struct ProgramView {
     pub parameters: BTreeMap<Name, ParameterInfo>,
     /// Every `def` macro: its name and the byte range of the definition.
     pub macros: Vec<(Name, (u32, u32))>,
+    /// By timeline entry: the byte range of the text it comes from.
+    pub entry_ranges: Vec<(u32, u32)>,
+    /// By timeline entry: its first and last lines (1-based, as `mimic
+    /// timeline` counts them).
+    pub entry_lines: Vec<(u32, u32)>,
 }
 
 impl Snapshot {
@@ -42,6 +50,8 @@ impl Snapshot {
                 profile: None,
                 parameters: BTreeMap::new(),
                 macros: Vec::new(),
+                entry_ranges: Vec::new(),
+                entry_lines: Vec::new(),
             },
             |db, f| {
                 let analysis = analysis(db, f);
@@ -51,18 +61,28 @@ impl Snapshot {
                     .cloned()
                     .collect();
                 let config = &analysis.config.config;
+                let text = text_of(db, f);
+                let lines = mimic_analysis::LineIndex::new(&text);
+                let timeline = analysis.program().map_or(&[][..], |p| &p.timeline[..]);
+                let map = &analysis.source_map;
                 ProgramView {
-                    text: text_of(db, f),
-                    program: analysis.program.clone(),
+                    entry_ranges: timeline.iter().map(|e| map.entry_range(e)).collect(),
+                    entry_lines: timeline
+                        .iter()
+                        .map(|e| map.entry_lines(e, &lines))
+                        .collect(),
+                    text,
+                    program: analysis.program().cloned(),
                     errors,
                     options: Options::from_config(config),
                     profile: config.profile.clone(),
                     parameters: config.parameters.clone(),
                     macros: analysis
-                        .defs
+                        .definitions
+                        .list
                         .iter()
-                        .filter(|d| matches!(d.kind, crate::db::DefInfo::Macro { .. }))
-                        .map(|d| (d.name.clone(), d.range))
+                        .filter(|(_, d)| d.kind == ItemKind::Macro)
+                        .map(|(id, d)| (d.name.clone(), analysis.def_range(id)))
                         .collect(),
                 }
             },

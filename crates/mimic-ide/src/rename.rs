@@ -2,8 +2,11 @@
 
 use mimic_syntax::SyntaxKind::*;
 
-use crate::db::{FileKind, ProgramAnalysis, SourceFile, analysis, file_kind, parse};
+use mimic_analysis::DefId;
+
+use crate::db::{FileKind, SourceFile, file_kind, parse};
 use crate::navigation::def_at;
+use crate::semantics::{ProgramAnalysis, analysis};
 use crate::util::{is_ident, is_keyword, token_at, token_range};
 use crate::{SourceChange, TextEdit};
 
@@ -51,7 +54,7 @@ pub(crate) fn prepare_rename(
 fn check_name(
     analysis: &ProgramAnalysis,
     root: &mimic_syntax::SyntaxNode,
-    id: usize,
+    id: DefId,
     new_name: &str,
 ) -> Result<(), String> {
     if !is_ident(new_name) {
@@ -101,7 +104,7 @@ pub(crate) fn rename(
     let root = parse(db, file).syntax_node();
     let analysis = analysis(db, file);
     let id = def_at(&analysis, &root, offset).ok_or_else(|| refusal(db, file, offset))?;
-    let def = &analysis.defs[id];
+    let def = &analysis.definitions.list[id];
     if config_parameter(&analysis, &def.name) {
         return Err(format!(
             "`{}` is an animation parameter of the profile and cannot be renamed",
@@ -112,13 +115,14 @@ pub(crate) fn rename(
         return Ok(SourceChange::default());
     }
     check_name(&analysis, &root, id, new_name)?;
-    let mut edits: Vec<TextEdit> = std::iter::once(def.name_range)
+    let mut edits: Vec<TextEdit> = std::iter::once(analysis.def_name_range(id))
         .chain(
             analysis
                 .uses
+                .uses
                 .iter()
                 .filter(|u| u.def == id)
-                .map(|u| u.range),
+                .map(|u| analysis.use_range(u)),
         )
         .map(|range| TextEdit {
             range,

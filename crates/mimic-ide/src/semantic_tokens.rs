@@ -4,22 +4,25 @@
 
 use mimic_syntax::SyntaxKind::{self, *};
 
-use crate::db::{DefInfo, FileKind, ProgramAnalysis, SourceFile, analysis, file_kind, parse};
+use mimic_analysis::{ItemKind, NameTable};
+
+use crate::db::{FileKind, SourceFile, file_kind, parse};
+use crate::semantics::name_table;
 use crate::{SemanticToken, SemanticTokenKind};
 
 /// The kind of a name: its definition's, or an animation parameter.
-fn name_kind(analysis: &ProgramAnalysis, name: &str) -> SemanticTokenKind {
-    match analysis.def(name).map(|(_, d)| &d.kind) {
-        Some(DefInfo::Macro { .. }) => SemanticTokenKind::Macro,
-        Some(DefInfo::Expression { .. }) => SemanticTokenKind::Expression,
-        None => SemanticTokenKind::AnimationParameter,
+fn name_kind(names: &NameTable, name: &str) -> SemanticTokenKind {
+    match names.kind(name) {
+        Some(ItemKind::Macro) => SemanticTokenKind::Macro,
+        Some(ItemKind::Expression) => SemanticTokenKind::Expression,
+        _ => SemanticTokenKind::AnimationParameter,
     }
 }
 
 /// The classification of a token of kind `kind` and text `text` directly
 /// in a node of kind `parent` (`after_eq`: an `=` precedes it there).
 fn classify(
-    analysis: &ProgramAnalysis,
+    names: &NameTable,
     parent: SyntaxKind,
     kind: SyntaxKind,
     text: &str,
@@ -34,7 +37,7 @@ fn classify(
         IDENT => match parent {
             MACRO_DEF => return Some((K::Macro, true)),
             XPR_DEF => return Some((K::Expression, true)),
-            NAMED_ACTION | KEYFRAME_ACTION => name_kind(analysis, text),
+            NAMED_ACTION | KEYFRAME_ACTION => name_kind(names, text),
             PARAM if after_eq => K::Constant,
             PARAM => K::ParameterName,
             _ => return None,
@@ -74,15 +77,26 @@ fn push(
     }
 }
 
-/// Every semantic token of a program, in order. Walks the green tree
-/// without building cursor nodes (several times faster on long files).
-pub(crate) fn semantic_tokens(db: &dyn salsa::Database, file: SourceFile) -> Vec<SemanticToken> {
+/// The semantic tokens of a program that touch `range` (the whole file
+/// when `None`), in order. Walks the green tree without building cursor
+/// nodes, and skips the subtrees outside `range`.
+pub(crate) fn semantic_tokens(
+    db: &dyn salsa::Database,
+    file: SourceFile,
+    range: Option<(u32, u32)>,
+) -> Vec<SemanticToken> {
+    let (from, to) = range.unwrap_or((0, u32::MAX));
+    let touches = |start: u32, len: u32| start <= to && start + len >= from;
     match file_kind(file.path(db)) {
         FileKind::Program => {}
-        FileKind::Expression => return xpr_tokens(&crate::db::text_of(db, file)),
+        FileKind::Expression => {
+            let mut tokens = xpr_tokens(&crate::db::text_of(db, file));
+            tokens.retain(|t| touches(t.range.0, t.range.1 - t.range.0));
+            return tokens;
+        }
         FileKind::Project => return Vec::new(),
     }
-    let analysis = analysis(db, file);
+    let names = name_table(db, file);
     let parse = parse(db, file);
     let kind_of = |raw: rowan::SyntaxKind| SyntaxKind::from_raw(raw.0).unwrap_or(ERROR);
     let mut out = Vec::new();
@@ -97,12 +111,17 @@ pub(crate) fn semantic_tokens(db: &dyn salsa::Database, file: SourceFile) -> Vec
         for child in node.children() {
             match child {
                 rowan::NodeOrToken::Node(n) => {
-                    nested.push((n, at));
+                    if touches(at, u32::from(n.text_len())) {
+                        nested.push((n, at));
+                    }
                     at += u32::from(n.text_len());
                 }
                 rowan::NodeOrToken::Token(t) => {
                     let kind = kind_of(t.kind());
-                    if let Some(class) = classify(&analysis, parent, kind, t.text(), after_eq) {
+                    let class = classify(&names, parent, kind, t.text(), after_eq);
+                    if let Some(class) = class
+                        && touches(at, u32::from(t.text_len()))
+                    {
                         push(&mut out, at, t.text(), class);
                     }
                     after_eq |= kind == EQ;
@@ -166,7 +185,11 @@ mod tests {
 
     fn check(spec: &str, expected: Expect) {
         let f = Fixture::new(spec);
-        let tokens = f.snap().semantic_tokens(f.file).unwrap();
+        let tokens = if f.offsets.len() == 2 {
+            f.snap().semantic_tokens_in(f.file, f.range()).unwrap()
+        } else {
+            f.snap().semantic_tokens(f.file).unwrap()
+        };
         let out: String = tokens
             .iter()
             .map(|t| {
@@ -193,6 +216,20 @@ mod tests {
             AnimationParameter "cheek"
             Number "-0.2"
         "##]],
+        );
+    }
+
+    #[test]
+    fn only_the_tokens_of_a_range() {
+        check(
+            "def wave { sin <in=1, value=1>; }\nmain {\n  wave;\n  $0jaw <in=1, value=1>;$0\n  wave;\n}\n",
+            expect![[r#"
+                AnimationParameter "jaw"
+                ParameterName "in"
+                Number "1"
+                ParameterName "value"
+                Number "1"
+            "#]],
         );
     }
 

@@ -1,14 +1,14 @@
 //! Document symbols: the definitions and `main`, with their nested groups
 //! and resolved times.
 
-use mimic_analysis::ResolvedProgram;
 use mimic_syntax::SyntaxKind::*;
 use mimic_syntax::SyntaxNode;
 use mimic_syntax::ast::{self, AstNode};
 
-use crate::db::{DefInfo, FileKind, ProgramAnalysis, SourceFile, analysis, file_kind, parse};
+use crate::db::{FileKind, SourceFile, file_kind, parse};
 use crate::index::TimelineIndex;
-use crate::util::{node_entries, node_range, secs, token_range};
+use crate::semantics::{ProgramAnalysis, analysis};
+use crate::util::{node_range, secs, token_range};
 use crate::{DocumentSymbol, SymbolKind};
 
 /// The outline of a program.
@@ -25,12 +25,14 @@ pub(crate) fn document_symbols(db: &dyn salsa::Database, file: SourceFile) -> Ve
             ast::Item::MacroDef(m) => {
                 let Some(name) = m.name() else { continue };
                 let range = node_range(m.syntax());
-                let def = analysis.defs.iter().find(|d| d.range == range);
-                let detail = match (def.map(|d| &d.kind), &analysis.program) {
-                    (Some(DefInfo::Macro { group: Some(g) }), Some(p)) => p
-                        .timeline
-                        .iter()
-                        .find(|e| e.range == *g && e.kind.is_group())
+                let body = analysis
+                    .def_with_range(range)
+                    .and_then(|def| analysis.macro_body(def));
+                let detail = match (body, analysis.program()) {
+                    (Some(body), Some(p)) => index
+                        .entries(body)
+                        .first()
+                        .map(|&i| &p.timeline[i])
                         .map(|e| format!("macro · {}", secs(e.end.saturating_sub(e.start)))),
                     _ => None,
                 };
@@ -60,8 +62,7 @@ pub(crate) fn document_symbols(db: &dyn salsa::Database, file: SourceFile) -> Ve
                 let range = node_range(main.syntax());
                 let focus = main.main_kw().map_or(range, |t| token_range(&t));
                 let detail = analysis
-                    .program
-                    .as_ref()
+                    .program()
                     .map(|p| format!("T = {}", secs(p.duration)));
                 out.push(DocumentSymbol {
                     name: "main".to_string(),
@@ -94,7 +95,7 @@ fn groups_in(
             continue;
         };
         out.push(group_symbol(
-            analysis.program.as_ref(),
+            analysis,
             index,
             &action,
             &inner,
@@ -106,7 +107,7 @@ fn groups_in(
 
 /// The symbol of a nested group.
 fn group_symbol(
-    program: Option<&ResolvedProgram>,
+    analysis: &ProgramAnalysis,
     index: &TimelineIndex,
     action: &SyntaxNode,
     group: &SyntaxNode,
@@ -118,9 +119,9 @@ fn group_symbol(
         .filter_map(|e| e.into_token())
         .find(|t| matches!(t.kind(), L_BRACE | L_BRACK));
     let full_range = node_range(action);
-    let detail = program.and_then(|p| {
-        let entries = node_entries(p, index, group);
-        let first = entries.first()?.1;
+    let detail = analysis.program().and_then(|p| {
+        let entries = index.entries(analysis.node_of(action)?);
+        let first = &p.timeline[*entries.first()?];
         let mut text = crate::util::span(first.start, first.end);
         if entries.len() > 1 {
             text.push_str(&format!(" (×{})", entries.len()));

@@ -1,9 +1,8 @@
 //! Small helpers shared by the features: ranges, tokens at offsets, times.
 
-use mimic_analysis::{EntryKind, ResolvedProgram, Time, TimelineEntry};
+use mimic_analysis::{Time, TimelineEntry};
 pub(crate) use mimic_syntax::is_ident;
 
-use crate::index::TimelineIndex;
 use mimic_syntax::SyntaxKind::{self, *};
 use mimic_syntax::{SyntaxNode, SyntaxToken, TextSize};
 
@@ -13,28 +12,10 @@ pub(crate) fn token_range(token: &SyntaxToken) -> (u32, u32) {
     (r.start().into(), r.end().into())
 }
 
-/// The byte range of a node without leading and trailing trivia, as the
-/// analysis gives timeline entries (cost proportional to the trivia only).
+/// The byte range of a node: exactly its code, since the parser attaches
+/// leading and trailing trivia to the parent.
 pub(crate) fn node_range(node: &SyntaxNode) -> (u32, u32) {
-    let full = node.text_range();
-    let mut first = node.first_token();
-    while let Some(t) = first.as_ref().filter(|t| t.kind().is_trivia()) {
-        first = t
-            .next_token()
-            .filter(|n| n.text_range().end() <= full.end());
-    }
-    let mut last = node.last_token();
-    while let Some(t) = last.as_ref().filter(|t| t.kind().is_trivia()) {
-        last = t
-            .prev_token()
-            .filter(|p| p.text_range().start() >= full.start());
-    }
-    match (first, last) {
-        (Some(f), Some(l)) if f.text_range().start() <= l.text_range().start() => {
-            (token_range(&f).0, token_range(&l).1)
-        }
-        _ => (full.start().into(), full.end().into()),
-    }
+    mimic_analysis::params::node_range(node)
 }
 
 /// `offset` moved into `text`: at most its length, and back to the start of
@@ -116,67 +97,6 @@ pub(crate) fn token_before(root: &SyntaxNode, offset: u32) -> Option<SyntaxToken
 /// Whether `name` is a keyword.
 pub(crate) fn is_keyword(name: &str) -> bool {
     matches!(name, "main" | "def" | "defxpr")
-}
-
-/// The range the analysis gives the timeline entry of a group node (a
-/// SEQUENCE or PARALLEL): its action's (with parameters), `main`'s (from
-/// its `<`), or its own.
-pub(crate) fn group_entry_range(group: &SyntaxNode) -> (u32, u32) {
-    let own = node_range(group);
-    match group.parent() {
-        Some(parent) if parent.kind() == GROUP_ACTION => node_range(&parent),
-        Some(parent) if parent.kind() == MAIN => {
-            let start = parent
-                .children()
-                .find(|n| n.kind() == PARAM_LIST)
-                .map_or(own.0, |list| node_range(&list).0);
-            (start, own.1)
-        }
-        _ => own,
-    }
-}
-
-/// The kinds of timeline entries an action or group node may have.
-pub(crate) fn entry_kinds(node: &SyntaxNode) -> &'static [EntryKind] {
-    match node.kind() {
-        SEQUENCE | PARALLEL => &[EntryKind::Sequence, EntryKind::Parallel],
-        GROUP_ACTION => &[EntryKind::Sequence, EntryKind::Parallel],
-        KEYFRAME_ACTION => &[EntryKind::Keyframes],
-        NAMED_ACTION => &[
-            EntryKind::Fade,
-            EntryKind::Oscillation,
-            EntryKind::Macro,
-            EntryKind::Expression,
-        ],
-        _ => &[],
-    }
-}
-
-/// The entry range of an action or group node.
-pub(crate) fn entry_range(node: &SyntaxNode) -> (u32, u32) {
-    match node.kind() {
-        SEQUENCE | PARALLEL => group_entry_range(node),
-        _ => node_range(node),
-    }
-}
-
-/// The timeline entries of an action or group node, one per expansion.
-/// Expression uses give their `expression` entries only.
-pub(crate) fn node_entries<'a>(
-    program: &'a ResolvedProgram,
-    index: &'a TimelineIndex,
-    node: &SyntaxNode,
-) -> Vec<(usize, &'a TimelineEntry)> {
-    let range = entry_range(node);
-    let kinds = entry_kinds(node);
-    let all: Vec<_> = index.at(program, range, kinds).collect();
-    if all.iter().any(|(_, e)| e.kind == EntryKind::Expression) {
-        all.into_iter()
-            .filter(|(_, e)| e.kind == EntryKind::Expression)
-            .collect()
-    } else {
-        all
-    }
 }
 
 /// Up to `max` spans of `entries`, with "+N more".

@@ -87,6 +87,102 @@ fn an_edit_reruns_only_its_program() {
     assert_eq!(executed(&mut host, ""), 0);
 }
 
+/// A program of three macros and a `main` that uses them.
+const ITEMS: &str = "def blink { eyelid <in=0.1, out=0.1, value=1>; }\n\
+                     def nod {\n  jaw <in=0.2, out=0.2, value=0.3>;\n}\n\
+                     def both [ blink; nod; ]\n\
+                     main {\n  blink;\n  both;\n  jaw <in=1, value=0.5>;\n}\n";
+
+/// The host with `ITEMS` analysed, logging queries from now on.
+fn items_host() -> (AnalysisHost, PathBuf, mimic_ide::FileId) {
+    let mut host = AnalysisHost::new();
+    let path = PathBuf::from("/mimic-host-test/items.mimic");
+    let file = host.set_file_text(&path, Arc::from(ITEMS));
+    assert!(host.snapshot().diagnostics(file).unwrap().is_empty());
+    host.snapshot().code_lenses(file).unwrap();
+    host.set_query_logging(true);
+    (host, path, file)
+}
+
+/// Applies `edit` to the program, computes diagnostics, lenses and hints,
+/// checks them against a fresh host, and returns how many times each
+/// query ran.
+fn after_edit(
+    host: &mut AnalysisHost,
+    path: &Path,
+    file: mimic_ide::FileId,
+    text: &str,
+) -> impl Fn(&str) -> usize + use<> {
+    host.set_file_text(path, Arc::from(text));
+    let snap = host.snapshot();
+    let diagnostics = snap.diagnostics(file).unwrap();
+    let lenses = snap.code_lenses(file).unwrap();
+    let hints = snap.inlay_hints(file, (0, text.len() as u32)).unwrap();
+    let log = host.take_query_log();
+    let mut fresh = AnalysisHost::new();
+    let fresh_file = fresh.set_file_text(path, Arc::from(text));
+    let fresh_snap = fresh.snapshot();
+    assert_eq!(diagnostics, fresh_snap.diagnostics(fresh_file).unwrap());
+    assert_eq!(lenses, fresh_snap.code_lenses(fresh_file).unwrap());
+    assert_eq!(
+        hints,
+        fresh_snap
+            .inlay_hints(fresh_file, (0, text.len() as u32))
+            .unwrap()
+    );
+    move |query: &str| log.iter().filter(|l| l.starts_with(query)).count()
+}
+
+#[test]
+fn an_edit_inside_a_definition_reruns_only_its_lowering_and_layout() {
+    let (mut host, path, file) = items_host();
+    let edited = ITEMS.replace("value=0.3", "value=0.4");
+    let count = after_edit(&mut host, &path, file, &edited);
+    assert_eq!(count("lower_item("), 1);
+    assert_eq!(count("item_layout("), 1);
+    // The level changed, so the atomic actions are emitted again.
+    assert_eq!(count("resolved("), 1);
+    // A change of the macro's length lays out its users again, not the
+    // others.
+    let longer = ITEMS.replace("in=0.2", "in=0.5");
+    let count = after_edit(&mut host, &path, file, &longer);
+    assert_eq!(count("lower_item("), 1);
+    assert_eq!(count("item_layout("), 3, "nod, both and main");
+}
+
+#[test]
+fn whitespace_and_comment_edits_rerun_no_lowering_or_layout() {
+    let (mut host, path, file) = items_host();
+    let edits = [
+        // Between items, inside a definition, inside `main`.
+        ITEMS.replace("}\ndef both", "}\n\n// both at once\ndef both"),
+        ITEMS.replace("  jaw <in=0.2", "    jaw   <in=0.2"),
+        ITEMS.replace("  both;\n", "  both; /* the two */\n\n"),
+        ITEMS.replace(",", ",\t"),
+    ];
+    for text in &edits {
+        let count = after_edit(&mut host, &path, file, text);
+        assert_eq!(count("lower_item("), 0, "{text}");
+        assert_eq!(count("item_layout("), 0, "{text}");
+        assert_eq!(count("resolved("), 0, "{text}");
+        assert_eq!(count("timeline_index("), 0, "{text}");
+        assert_eq!(count("track_check("), 0, "{text}");
+    }
+}
+
+#[test]
+fn an_edit_of_main_reruns_no_definition() {
+    let (mut host, path, file) = items_host();
+    let edited = ITEMS.replace("value=0.5", "value=0.6");
+    let count = after_edit(&mut host, &path, file, &edited);
+    assert_eq!(count("lower_item("), 1, "main only");
+    assert_eq!(count("item_layout("), 1, "main only");
+    // A new use of a macro in `main`: still no definition re-lowered.
+    let edited = ITEMS.replace("  blink;\n", "  blink;\n  nod;\n");
+    let count = after_edit(&mut host, &path, file, &edited);
+    assert_eq!(count("lower_item("), 1, "main only");
+}
+
 #[test]
 fn expression_files_come_from_disk_and_the_watcher() {
     let dir = temp_dir("watcher");

@@ -36,21 +36,35 @@ pub const COMMANDS: [&str; 4] = [
 pub enum Command {
     /// Compile to tracks; write to `output` if given.
     Compile {
+        /// The program.
         uri: Uri,
+        /// The tracks' format.
         format: Format,
+        /// The file to write, if any.
         output: Option<PathBuf>,
     },
     /// Export as a Live Link Face take or a glTF; write to `output` if
     /// given (a binary `.glb` only so).
     Export {
+        /// The program.
         uri: Uri,
+        /// Live Link Face, glTF or binary glTF.
         format: mimic_ide::ExportFormat,
+        /// The file to write, if any.
         output: Option<PathBuf>,
     },
     /// The timeline, as JSON or text.
-    Timeline { uri: Uri, json: bool },
+    Timeline {
+        /// The program.
+        uri: Uri,
+        /// JSON rather than text.
+        json: bool,
+    },
     /// The curves as SVG.
-    Plot { uri: Uri },
+    Plot {
+        /// The program.
+        uri: Uri,
+    },
 }
 
 /// An invalid-params error.
@@ -170,7 +184,12 @@ pub enum Outcome {
     /// The result object.
     Value(Value),
     /// Text to write to a file.
-    Write { path: PathBuf, text: String },
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// Its new contents.
+        text: String,
+    },
     /// The program has errors: the error to answer.
     Failed(jsonrpc::Error),
 }

@@ -81,7 +81,12 @@ pub enum ChangeError {
     NotOpen,
     /// The version does not follow the document's (it is logged; the
     /// change is still applied, as the client's text is the truth).
-    Version { have: i32, got: i32 },
+    Version {
+        /// The document's version.
+        have: i32,
+        /// The change's version.
+        got: i32,
+    },
 }
 
 /// The open documents, by URI.

@@ -218,7 +218,7 @@ pub fn build(view: &ProgramView) -> Build {
             source: source.clone(),
             model: Err(first_error(
                 text,
-                Code::EmptyProgram.as_str(),
+                Code::NoProgram.as_str(),
                 "this file has no `main` to preview",
                 0,
                 1,
@@ -229,9 +229,10 @@ pub fn build(view: &ProgramView) -> Build {
         Ok(tracks) => tracks,
         Err(error) => {
             let d = error_diagnostic(program, &error);
+            let at = view.entry_ranges.first().map_or(0, |r| r.0);
             return Build {
                 source: source.clone(),
-                model: Err(first_error(text, d.code.as_str(), &d.message, d.range.0, 1)),
+                model: Err(first_error(text, d.code.as_str(), &d.message, at, 1)),
             };
         }
     };
@@ -251,16 +252,18 @@ pub fn build(view: &ProgramView) -> Build {
         .timeline
         .iter()
         .zip(&places)
-        .map(|(e, place)| {
+        .enumerate()
+        .map(|(i, (e, place))| {
+            let range = view.entry_ranges.get(i).copied().unwrap_or_default();
             let uses = matches!(e.kind, EntryKind::Macro | EntryKind::Expression)
-                .then(|| text.get(e.range.0 as usize..e.range.1 as usize))
+                .then(|| text.get(range.0 as usize..range.1 as usize))
                 .flatten()
                 .and_then(leading_name);
             Entry {
                 kind: e.kind.as_str(),
                 parameter: e.parameter.as_deref().map(str::to_string),
-                lines: (e.line_start, e.line_end),
-                range: e.range,
+                lines: view.entry_lines.get(i).copied().unwrap_or_default(),
+                range,
                 start: secs(e.start),
                 end: secs(e.end),
                 depth: e.depth,
@@ -270,7 +273,7 @@ pub fn build(view: &ProgramView) -> Build {
                 action: e.action,
                 definition: macros
                     .iter()
-                    .find(|(_, r)| r.0 <= e.range.0 && e.range.1 <= r.1)
+                    .find(|(_, r)| r.0 <= range.0 && range.1 <= r.1)
                     .map(|(name, _)| name.clone()),
                 uses,
             }

@@ -6,6 +6,7 @@
 //! refuses, with a [`TracksError`], outputs that would exceed the sample
 //! limit or values that overflow binary64.
 
+pub mod bound;
 pub mod curve;
 pub mod generate;
 pub mod instants;

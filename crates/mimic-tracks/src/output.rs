@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
-use mimic_analysis::{ResolvedProgram, Time};
+use mimic_analysis::{ResolvedProgram, Time, TimelineEntry};
 
 use crate::parallel::Workers;
 use crate::{Tracks, number_text};
@@ -217,9 +217,17 @@ impl<'a> Chunks<'a> {
     }
 }
 
+/// The first and last source lines of a timeline entry (the entries are
+/// position-free: `mimic_analysis::SourceMap::entry_lines` gives them).
+pub type EntryLines<'a> = &'a dyn Fn(&TimelineEntry) -> (u32, u32);
+
 /// Writes the timeline as JSON: one object per action and group in pre-order
-/// of the expanded program.
-pub fn write_timeline_json(program: &ResolvedProgram, out: &mut dyn Write) -> io::Result<()> {
+/// of the expanded program, with its source lines from `lines`.
+pub fn write_timeline_json(
+    program: &ResolvedProgram,
+    lines: EntryLines<'_>,
+    out: &mut dyn Write,
+) -> io::Result<()> {
     let mut out = io::BufWriter::new(out);
     out.write_all(b"[")?;
     for (i, entry) in program.timeline.iter().enumerate() {
@@ -230,13 +238,14 @@ pub fn write_timeline_json(program: &ResolvedProgram, out: &mut dyn Write) -> io
             .parameter
             .as_deref()
             .map_or_else(|| "null".to_string(), json_string);
+        let (line_start, line_end) = lines(entry);
         write!(
             out,
             "\n  {{\"kind\": \"{}\", \"parameter\": {parameter}, \"line_start\": {}, \
              \"line_end\": {}, \"start\": {}, \"end\": {}}}",
             entry.kind.as_str(),
-            entry.line_start,
-            entry.line_end,
+            line_start,
+            line_end,
             entry.start,
             entry.end
         )?;
@@ -246,16 +255,21 @@ pub fn write_timeline_json(program: &ResolvedProgram, out: &mut dyn Write) -> io
 }
 
 /// Writes the timeline as an indented tree: one line per entry with its
-/// kind, parameter, lines and times.
-pub fn write_timeline_text(program: &ResolvedProgram, out: &mut dyn Write) -> io::Result<()> {
+/// kind, parameter, lines (from `lines`) and times.
+pub fn write_timeline_text(
+    program: &ResolvedProgram,
+    lines: EntryLines<'_>,
+    out: &mut dyn Write,
+) -> io::Result<()> {
     let mut out = io::BufWriter::new(out);
     writeln!(out, "program: 0 s → {} s", program.duration.short())?;
     for entry in &program.timeline {
         let indent = "  ".repeat(entry.depth as usize + 1);
-        let lines = if entry.line_start == entry.line_end {
-            format!("line {}", entry.line_start)
+        let (line_start, line_end) = lines(entry);
+        let lines = if line_start == line_end {
+            format!("line {line_start}")
         } else {
-            format!("lines {}–{}", entry.line_start, entry.line_end)
+            format!("lines {line_start}–{line_end}")
         };
         let what = match &entry.parameter {
             Some(p) => format!("{} {p}", entry.kind.as_str()),

@@ -5,7 +5,7 @@
 
 use plotters::prelude::*;
 
-use mimic_analysis::{AtomicAction, ResolvedProgram, Time};
+use mimic_analysis::{AtomicAction, ResolvedProgram, Time, TimelineEntry};
 
 use crate::Tracks;
 use crate::curve::{Side, evaluate};
@@ -130,11 +130,13 @@ where
 }
 
 /// Renders `tracks` of `program` as an SVG document; with `contributions`, a
-/// panel of the per-action curves before blending is drawn above.
+/// panel of the per-action curves before blending is drawn above, each
+/// labelled by its source line (`line_of`).
 pub fn render_svg(
     program: &ResolvedProgram,
     tracks: &Tracks,
     contributions: bool,
+    line_of: &dyn Fn(&TimelineEntry) -> u32,
 ) -> Result<String, String> {
     let duration = secs(tracks.duration);
     let colour_of = |name: &str| tracks.tracks.keys().position(|k| &**k == name).unwrap_or(0);
@@ -159,10 +161,7 @@ pub fn render_svg(
                 .iter()
                 .enumerate()
                 .map(|(i, action)| {
-                    let line = program
-                        .timeline
-                        .get(action.entry)
-                        .map_or(0, |e| e.line_start);
+                    let line = program.timeline.get(action.entry).map_or(0, line_of);
                     (line.to_string(), i, contribution(action, tracks.duration))
                 })
                 .filter(|(_, _, s)| !s.is_empty())

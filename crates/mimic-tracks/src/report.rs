@@ -2,23 +2,27 @@
 
 use mimic_analysis::Decimal;
 use mimic_analysis::config::Config;
-use mimic_analysis::{Code, Diagnostic, Ratio, ResolvedProgram};
+use mimic_analysis::{Code, NodeDiagnostic, Ratio, ResolvedProgram, SourceRef};
 
 use crate::{ClampedRun, Options, Tracks, TracksError, compile};
 
-/// The range of the program's main group, where whole-output problems are
-/// reported.
-fn main_range(program: &ResolvedProgram) -> (u32, u32) {
-    program.timeline.first().map_or((0, 0), |e| e.range)
+/// A diagnostic of producing tracks, placed at a node of the program (its
+/// main group for whole-output problems; `None` for a program without
+/// timeline); `mimic_analysis::SourceMap::place_at` gives its range.
+pub type TrackDiagnostic = NodeDiagnostic<Option<SourceRef>>;
+
+/// The program's main group, where whole-output problems are reported.
+fn main_node(program: &ResolvedProgram) -> Option<SourceRef> {
+    program.timeline.first().map(|e| e.source)
 }
 
 /// The diagnostic of a clamped run.
-pub fn clamped_diagnostic(program: &ResolvedProgram, run: &ClampedRun) -> Diagnostic {
-    let range = run
+pub fn clamped_diagnostic(program: &ResolvedProgram, run: &ClampedRun) -> TrackDiagnostic {
+    let at = run
         .action
         .and_then(|i| program.actions.get(i))
         .and_then(|a| program.timeline.get(a.entry))
-        .map_or_else(|| main_range(program), |e| e.range);
+        .map_or_else(|| main_node(program), |e| Some(e.source));
     let side = if run.extreme > run.bound {
         "maximum"
     } else {
@@ -29,9 +33,9 @@ pub fn clamped_diagnostic(program: &ResolvedProgram, run: &ClampedRun) -> Diagno
     } else {
         format!("from {} s to {} s", run.from.short(), run.to.short())
     };
-    Diagnostic::new(
+    NodeDiagnostic::new(
         Code::Clamped,
-        range,
+        at,
         format!(
             "`{}` is clamped to its {side} {} {span} (the blended value reaches {})",
             run.parameter, run.bound, run.extreme
@@ -43,12 +47,12 @@ pub fn clamped_diagnostic(program: &ResolvedProgram, run: &ClampedRun) -> Diagno
 }
 
 /// The diagnostic of a failed compilation.
-pub fn error_diagnostic(program: &ResolvedProgram, error: &TracksError) -> Diagnostic {
+pub fn error_diagnostic(program: &ResolvedProgram, error: &TracksError) -> TrackDiagnostic {
     let code = match error {
         TracksError::TooManySamples { .. } => Code::TooManySamples,
         TracksError::NotFinite { .. } => Code::NotFinite,
     };
-    Diagnostic::error(code, main_range(program), error.to_string())
+    NodeDiagnostic::new(code, main_node(program), error.to_string())
 }
 
 /// Compiles `program` and returns the tracks (when there is no error) with
@@ -56,7 +60,7 @@ pub fn error_diagnostic(program: &ResolvedProgram, error: &TracksError) -> Diagn
 pub fn compile_with_diagnostics(
     program: &ResolvedProgram,
     options: &Options,
-) -> (Option<Tracks>, Vec<Diagnostic>) {
+) -> (Option<Tracks>, Vec<TrackDiagnostic>) {
     match compile(program, options) {
         Ok(tracks) => {
             let diagnostics = tracks

@@ -156,9 +156,11 @@ fn conformance_suite() {
             problems.push(format!("{name}: unexpected errors {errors:?}"));
             continue;
         }
-        let program = analysis.program.unwrap();
+        let program = analysis.program.as_ref().unwrap();
+        let index = mimic_analysis::LineIndex::new(&text);
+        let lines = |e: &mimic_analysis::TimelineEntry| analysis.source_map.entry_lines(e, &index);
         let mut timeline = Vec::new();
-        output::write_timeline_json(&program, &mut timeline).unwrap();
+        output::write_timeline_json(program, &lines, &mut timeline).unwrap();
         let expected: Value = serde_json::from_str(
             &std::fs::read_to_string(dir.join(format!("{name}.timeline.json"))).unwrap(),
         )
@@ -176,7 +178,7 @@ fn conformance_suite() {
         let mut outputs = Vec::new();
         for jobs in [1, 2] {
             let tracks = compile(
-                &program,
+                program,
                 &Options {
                     jobs,
                     ..Options::default()

@@ -55,7 +55,12 @@ fn run(path: &Path) -> (String, Vec<Diagnostic>) {
     if !analysis.has_errors()
         && let Some(program) = &analysis.program
     {
-        diagnostics.extend(compile_with_diagnostics(program, &options).1);
+        diagnostics.extend(
+            compile_with_diagnostics(program, &options)
+                .1
+                .iter()
+                .map(|d| analysis.source_map.place_at(d)),
+        );
     }
     let lines = LineIndex::new(&text);
     let pos = |offset: u32| {

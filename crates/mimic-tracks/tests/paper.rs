@@ -5,14 +5,16 @@
 use std::path::{Path, PathBuf};
 
 use expect_test::expect_file;
-use mimic_analysis::{Config, FsLoader, ResolvedProgram, Time, analyze};
+use mimic_analysis::{Config, FsLoader, LineIndex, ResolvedProgram, Time, TimelineEntry, analyze};
 use mimic_tracks::{Options, Tracks, compile, output, plot};
 
 fn examples() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
 }
 
-fn resolve(name: &str) -> ResolvedProgram {
+/// The resolved program of an example, with the source lines of its
+/// timeline entries.
+fn resolve(name: &str) -> (ResolvedProgram, impl Fn(&TimelineEntry) -> (u32, u32)) {
     let text = std::fs::read_to_string(examples().join(name)).unwrap();
     let analysis = analyze(
         &text,
@@ -21,7 +23,11 @@ fn resolve(name: &str) -> ResolvedProgram {
         &FsLoader { dir: examples() },
     );
     assert!(!analysis.has_errors(), "{:?}", analysis.diagnostics);
-    analysis.program.unwrap()
+    let index = LineIndex::new(&text);
+    let map = analysis.source_map;
+    (analysis.program.unwrap(), move |e: &TimelineEntry| {
+        map.entry_lines(e, &index)
+    })
 }
 
 /// (value at t, left limit at t) of a thinned track.
@@ -40,7 +46,7 @@ fn at(tracks: &Tracks, name: &str, t: f64) -> (f64, f64) {
 
 #[test]
 fn table2_timeline_matches_section_11() {
-    let program = resolve("paper-table2.mimic");
+    let (program, lines) = resolve("paper-table2.mimic");
     assert_eq!(program.duration, Time::from_secs(262));
     // (first line, last line, kind, parameter, start, end), from the spec.
     let expected: &[(u32, u32, &str, &str, i64, i64)] = &[
@@ -78,8 +84,8 @@ fn table2_timeline_matches_section_11() {
         .iter()
         .map(|e| {
             (
-                e.line_start,
-                e.line_end,
+                lines(e).0,
+                lines(e).1,
                 e.kind.as_str(),
                 e.parameter.as_deref().unwrap_or(""),
                 e.start.nanos() / 1_000_000_000,
@@ -105,8 +111,8 @@ fn table2_timeline_matches_section_11() {
 #[test]
 fn table2_connects_as_section_11_says() {
     use mimic_analysis::Curve;
-    let program = resolve("paper-table2.mimic");
-    let line = |i: usize| program.timeline[program.actions[i].entry].line_start;
+    let (program, lines) = resolve("paper-table2.mimic");
+    let line = |i: usize| lines(&program.timeline[program.actions[i].entry]).0;
     let connects: Vec<(u32, u32, f64)> = program
         .actions
         .iter()
@@ -127,7 +133,7 @@ fn table2_connects_as_section_11_says() {
         let a = program
             .actions
             .iter()
-            .find(|a| program.timeline[a.entry].line_start == target)
+            .find(|a| lines(&program.timeline[a.entry]).0 == target)
             .unwrap();
         let Curve::Fade { from, value, .. } = a.curve else {
             panic!()
@@ -138,7 +144,7 @@ fn table2_connects_as_section_11_says() {
 
 #[test]
 fn table2_tracks_jump_where_section_11_says() {
-    let program = resolve("paper-table2.mimic");
+    let (program, lines) = resolve("paper-table2.mimic");
     let tracks = compile(&program, &Options::default()).unwrap();
     let close =
         |(v, l): (f64, f64), (ev, el): (f64, f64)| (v - ev).abs() < 1e-12 && (l - el).abs() < 1e-12;
@@ -166,14 +172,14 @@ fn table2_tracks_jump_where_section_11_says() {
     expect_file!["../test_data/paper-table2.tracks.json"]
         .assert_eq(&String::from_utf8(json).unwrap());
     let mut timeline = Vec::new();
-    output::write_timeline_json(&program, &mut timeline).unwrap();
+    output::write_timeline_json(&program, &lines, &mut timeline).unwrap();
     expect_file!["../test_data/paper-table2.timeline.json"]
         .assert_eq(&String::from_utf8(timeline).unwrap());
 }
 
 #[test]
 fn figure3_resolves_and_blends_the_smile() {
-    let program = resolve("paper-figure3.mimic");
+    let (program, lines) = resolve("paper-figure3.mimic");
     assert_eq!(program.duration, Time::from_secs(40));
     let tracks = compile(&program, &Options::default()).unwrap();
     // The smile is faded in over 20..25 s and held at its levels.
@@ -186,16 +192,16 @@ fn figure3_resolves_and_blends_the_smile() {
     expect_file!["../test_data/paper-figure3.tracks.json"]
         .assert_eq(&String::from_utf8(json).unwrap());
     let mut text = Vec::new();
-    output::write_timeline_text(&program, &mut text).unwrap();
+    output::write_timeline_text(&program, &lines, &mut text).unwrap();
     expect_file!["../test_data/paper-figure3.timeline.txt"]
         .assert_eq(&String::from_utf8(text).unwrap());
 }
 
 #[test]
 fn plots_both_panels() {
-    let program = resolve("paper-table2.mimic");
+    let (program, lines) = resolve("paper-table2.mimic");
     let tracks = compile(&program, &Options::default()).unwrap();
-    let svg = plot::render_svg(&program, &tracks, true).unwrap();
+    let svg = plot::render_svg(&program, &tracks, true, &|e| lines(e).0).unwrap();
     assert!(svg.starts_with("<svg"), "{}", &svg[..100]);
     for label in [
         "\njaw\n",

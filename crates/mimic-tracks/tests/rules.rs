@@ -449,7 +449,7 @@ fn the_deepest_nesting_fits_in_a_small_stack() {
 fn the_deepest_expansion_fits_in_a_small_stack() {
     // A chain of macros, each a group around the next: just inside the
     // expansion depth limit.
-    let chain = mimic_analysis::timing::MAX_DEPTH as usize / 2 - 2;
+    let chain = mimic_analysis::layout::MAX_DEPTH as usize / 2 - 2;
     let mut text = String::from("def m0 { x <hold=1,value=1>; }\n");
     for i in 1..chain {
         text += &format!("def m{i} {{ m{}; }}\n", i - 1);

@@ -34,7 +34,8 @@ pub fn run(args: &Args) -> Exit {
     let Some((program, tracks)) = loaded.compile_reporting() else {
         return Exit::Errors;
     };
-    match render_svg(program, &tracks, args.contributions) {
+    let lines = loaded.entry_lines();
+    match render_svg(program, &tracks, args.contributions, &|e| lines(e).0) {
         Ok(svg) => emit_output(Some(&args.output), |out| out.write_all(svg.as_bytes())),
         Err(message) => {
             render::emit_plain_error(&format!("cannot draw the plot: {message}"));

@@ -41,8 +41,9 @@ pub fn run(args: &Args) -> Exit {
     let Some(program) = loaded.analysis.program.as_ref().filter(|_| !has_errors) else {
         return Exit::Errors;
     };
+    let lines = loaded.entry_lines();
     emit_output(None, |out| match args.format {
-        TimelineFormat::Json => write_timeline_json(program, out),
-        TimelineFormat::Text => write_timeline_text(program, out),
+        TimelineFormat::Json => write_timeline_json(program, &lines, out),
+        TimelineFormat::Text => write_timeline_text(program, &lines, out),
     })
 }

@@ -1,0 +1,283 @@
+//! The stages put together: each item's lowering and layout, the uses of
+//! the definitions, pass two, and the diagnostics of them all placed by
+//! the source map. The batch [`crate::analyze`] and the editor's queries
+//! (which memoise each stage per item) both call these functions, so a
+//! program gets the same results in both.
+
+use std::collections::BTreeSet;
+
+use crate::config::Config;
+use crate::diagnostic::{Code, Diagnostic, Fix, NodeDiagnostic};
+use crate::item::{ItemId, ItemKind, ItemTree, item_index};
+use crate::layout::{Dependencies, ItemLayout, Summary};
+use crate::lower::{ItemBody, LoweredItem};
+use crate::names::{Definitions, Use, UseGraph};
+use crate::resolved::Name;
+use crate::source_map::{SourceMap, SourceRef};
+use crate::timing::{ProgramParts, Timed, Unit};
+
+/// The [`Dependencies`] of a layout: the summaries of the macros and the
+/// sizes of the expressions, as `summary` and `body` give them per item.
+/// A macro on a cycle (in `recursive`) gets no summary: its uses are not
+/// timed.
+pub fn layout_dependencies<'a>(
+    defs: &'a Definitions,
+    recursive: &'a BTreeSet<Name>,
+    summary: &'a dyn Fn(ItemId) -> Option<Summary>,
+    levels: &'a dyn Fn(ItemId) -> usize,
+) -> (
+    impl Fn(&str) -> Option<Summary> + 'a,
+    impl Fn(&str) -> usize + 'a,
+) {
+    let macro_summary = move |name: &str| {
+        if recursive.contains(name) {
+            return None;
+        }
+        let (_, def) = defs.get(name)?;
+        (def.kind == ItemKind::Macro)
+            .then(|| summary(def.item))
+            .flatten()
+    };
+    let expression_size = move |name: &str| defs.get(name).map_or(0, |(_, d)| levels(d.item));
+    (macro_summary, expression_size)
+}
+
+/// Lays out every item in an order where each macro comes after the
+/// macros it uses (so that a layout finds the summaries it needs), `main`
+/// last.
+pub fn layout_items(
+    items: &ItemTree,
+    bodies: &[&ItemBody],
+    defs: &Definitions,
+    graph: &UseGraph,
+) -> Vec<ItemLayout> {
+    let recursive: BTreeSet<Name> = graph.recursive_names(defs).into_iter().collect();
+    let mut layouts: Vec<Option<ItemLayout>> = vec![None; items.len()];
+    let order = graph
+        .dependency_order
+        .iter()
+        .map(|&def| defs.list[def].item)
+        .chain(items.iter().map(|(id, _)| id));
+    for item in order {
+        let index = item_index(item);
+        if layouts[index].is_some() {
+            continue;
+        }
+        let layout = {
+            let summary = |id: ItemId| layouts[item_index(id)].as_ref().and_then(|l| l.summary);
+            let levels = |id: ItemId| bodies[item_index(id)].levels().len();
+            let (macro_summary, expression_size) =
+                layout_dependencies(defs, &recursive, &summary, &levels);
+            crate::layout::layout_item(
+                bodies[index],
+                &Dependencies {
+                    macro_summary: &macro_summary,
+                    expression_size: &expression_size,
+                },
+            )
+        };
+        layouts[index] = Some(layout);
+    }
+    layouts.into_iter().map(Option::unwrap_or_default).collect()
+}
+
+/// Pass two, connect resolution and the profile entries of the
+/// parameters: the program of the laid-out items.
+pub fn resolve_program(
+    main: Option<ItemId>,
+    units: &[Unit<'_>],
+    defs: &Definitions,
+    config: &Config,
+) -> Timed {
+    let Some(main) = main else {
+        return Timed::default();
+    };
+    let macro_item = |name: &str| defs.get(name).map(|(_, d)| d.item);
+    let levels = |name: &str| {
+        defs.get(name).map_or_else(Vec::new, |(_, d)| {
+            units[item_index(d.item)]
+                .body
+                .levels()
+                .iter()
+                .map(|l| (Name::from(l.parameter.as_str()), l.level))
+                .collect()
+        })
+    };
+    let mut timed = crate::timing::resolve(&ProgramParts {
+        units,
+        main,
+        macro_item: &macro_item,
+        levels: &levels,
+    });
+    if let Some(program) = &mut timed.program {
+        timed.connect = crate::connect::resolve_levels(program, &|p| config.parameter_info(p).rest);
+        for action in &program.actions {
+            program
+                .parameters
+                .entry(action.parameter.clone())
+                .or_insert_with(|| config.parameter_info(&action.parameter));
+        }
+    }
+    timed
+}
+
+/// Everything the diagnostics of a program come from.
+pub struct Stages<'a> {
+    /// The program's text.
+    pub text: &'a str,
+    /// Its syntax errors.
+    pub syntax_errors: &'a [mimic_syntax::SyntaxError],
+    /// Its items.
+    pub items: &'a ItemTree,
+    /// Each item's lowering, by item.
+    pub lowered: &'a [&'a LoweredItem],
+    /// Each item's layout, by item.
+    pub layouts: &'a [&'a ItemLayout],
+    /// The definitions.
+    pub definitions: &'a Definitions,
+    /// The uses of definitions.
+    pub uses: &'a [Use],
+    /// What the uses tell.
+    pub graph: &'a UseGraph,
+    /// Pass two.
+    pub timed: &'a Timed,
+    /// Where everything is.
+    pub source_map: &'a SourceMap,
+    /// The configuration (a definition may not take a parameter's name).
+    pub config: &'a Config,
+}
+
+/// Every diagnostic of a program, placed and sorted by range. Diagnostics
+/// at the same range keep the order of the stages that report them.
+pub fn diagnostics(stages: &Stages<'_>) -> Vec<Diagnostic> {
+    let map = stages.source_map;
+    let defs = stages.definitions;
+    let mut out: Vec<Diagnostic> = stages
+        .syntax_errors
+        .iter()
+        .map(|e| Diagnostic::from_syntax(e, stages.text))
+        .collect();
+    // The definitions: an expression file's problems, duplicates, clashes.
+    for (_, def) in defs.list.iter() {
+        if def.kind == ItemKind::Expression {
+            let lowered = stages.lowered[item_index(def.item)];
+            out.extend(lowered.diagnostics.iter().map(|d| map.place(def.item, d)));
+        }
+        let name_range = map.name_range(def.item).unwrap_or_default();
+        let first = defs.get(&def.name).map(|(_, d)| d.item);
+        if def.duplicate {
+            let first_range = first.and_then(|f| map.name_range(f)).unwrap_or_default();
+            out.push(
+                Diagnostic::error(
+                    Code::DuplicateDefinition,
+                    name_range,
+                    format!(
+                        "`{}` is defined twice; rename one of the definitions",
+                        def.name
+                    ),
+                )
+                .with_related(first_range, "first defined here"),
+            );
+        } else if stages.config.parameters.contains_key(&def.name) {
+            out.push(Diagnostic::error(
+                Code::DefinitionShadowsParameter,
+                name_range,
+                format!(
+                    "`{}` is an animation parameter of the profile; choose another name",
+                    def.name
+                ),
+            ));
+        }
+    }
+    // Lowering: the macros' bodies, then `main`.
+    let bodies = defs
+        .list
+        .values()
+        .filter(|d| d.kind == ItemKind::Macro)
+        .map(|d| d.item)
+        .chain(stages.items.main());
+    for item in bodies {
+        let lowered = stages.lowered[item_index(item)];
+        out.extend(lowered.diagnostics.iter().map(|d| map.place(item, d)));
+    }
+    uses_diagnostics(stages, &mut out);
+    // Pass one: the macros in dependency order, then `main`.
+    for &def in &stages.graph.dependency_order {
+        let item = defs.list[def].item;
+        place_layout(stages, item, &mut out);
+    }
+    let timed = stages.timed;
+    match &timed.limit {
+        Some(limit) => out.push(map.place_node(limit)),
+        None => {
+            if let Some(main) = stages.items.main() {
+                place_layout(stages, main, &mut out);
+            }
+        }
+    }
+    out.extend(timed.overflow.iter().map(|d| map.place_node(d)));
+    if let Some((at, end)) = timed.empty_end
+        && !out.iter().any(Diagnostic::is_error)
+    {
+        out.push(map.place_node(&NodeDiagnostic::new(
+            Code::EmptyProgram,
+            at,
+            format!(
+                "the program ends at {} s; it must last longer than 0 s",
+                end.short()
+            ),
+        )));
+    }
+    out.extend(timed.diagnostics.iter().map(|d| map.place_node(d)));
+    out.extend(timed.connect.iter().map(|d| map.place_node(d)));
+    out.sort_by_key(|d| d.range);
+    out
+}
+
+/// The layout errors of `item`, placed.
+fn place_layout(stages: &Stages<'_>, item: ItemId, out: &mut Vec<Diagnostic>) {
+    let layout = stages.layouts[item_index(item)];
+    out.extend(layout.diagnostics.iter().map(|d| {
+        stages
+            .source_map
+            .place_node(&d.clone().map_at(|node| SourceRef { item, node }))
+    }));
+}
+
+/// Unused definitions, then recursive macros.
+fn uses_diagnostics(stages: &Stages<'_>, out: &mut Vec<Diagnostic>) {
+    let map = stages.source_map;
+    let defs = stages.definitions;
+    for (id, def) in defs.list.iter() {
+        if !stages.graph.is_used(id) && !def.duplicate {
+            let range = stages.items[def.item].range();
+            out.push(
+                Diagnostic::new(
+                    Code::UnusedDefinition,
+                    map.name_range(def.item).unwrap_or_default(),
+                    format!("`{}` is defined but never used", def.name),
+                )
+                .with_help("use it as an action, or remove the definition")
+                .with_fix(Fix::RemoveDefinition { range }),
+            );
+        }
+    }
+    for cycle in &stages.graph.cycles {
+        let head = &defs.list[cycle.head];
+        let names: Vec<&str> = cycle.path.iter().map(|&d| &*defs.list[d].name).collect();
+        let mut d = Diagnostic::error(
+            Code::RecursiveMacro,
+            map.name_range(head.item).unwrap_or_default(),
+            format!("macro `{}` is recursive: {}", head.name, names.join(" → ")),
+        )
+        .with_help("a macro cannot use itself, directly or through other macros");
+        for &via in &cycle.via {
+            let u = &stages.uses[via];
+            d = d.with_related(
+                map.use_name_range(u.at).unwrap_or_default(),
+                format!("uses `{}` here", defs.list[u.def].name),
+            );
+        }
+        out.push(d);
+    }
+}
