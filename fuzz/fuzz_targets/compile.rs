@@ -27,7 +27,11 @@ fuzz_target!(|project: Project| {
         let Some(program) = analysis.program.as_ref().filter(|_| !analysis.has_errors()) else {
             return;
         };
-        let (tracks, diagnostics) = compile_with_diagnostics(program, &rendered.options);
+        let (tracks, found) = compile_with_diagnostics(program, &rendered.options);
+        let diagnostics: Vec<_> = found
+            .iter()
+            .map(|d| analysis.source_map.place_at(d))
+            .collect();
         for d in &diagnostics {
             check_range(text, d.range, d.code.as_str());
         }
