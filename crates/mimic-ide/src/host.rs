@@ -223,7 +223,14 @@ impl AnalysisHost {
         let text = read_disk(&path);
         let file = SourceFile::new(&self.db, id, path.clone(), text, Arc::new(Links::default()));
         Arc::make_mut(&mut self.files).push(file);
-        self.by_path.insert(path, file);
+        self.by_path.insert(path.clone(), file);
+        // An expression file is checked against the profile of its own
+        // folder's `mimic.toml`: it needs its links from the start, not only
+        // after its first reload. (A program's links are made when it is
+        // opened; a project file reads nothing.)
+        if file_kind(&path) == FileKind::Expression {
+            self.update_links(file);
+        }
         file
     }
 

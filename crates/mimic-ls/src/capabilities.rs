@@ -33,6 +33,11 @@ pub fn client_caps(c: &ClientCapabilities) -> ClientCaps {
             .and_then(|w| w.semantic_tokens.as_ref())
             .and_then(|s| s.refresh_support)
             .unwrap_or(false),
+        work_done_progress: c
+            .window
+            .as_ref()
+            .and_then(|w| w.work_done_progress)
+            .unwrap_or(false),
     }
 }
 
@@ -82,7 +87,10 @@ pub fn capabilities(enc: Encoding) -> ServerCapabilities {
         inlay_hint_provider: Some(OneOf::Left(true)),
         execute_command_provider: Some(ExecuteCommandOptions {
             commands: commands::COMMANDS.iter().map(|c| (*c).to_owned()).collect(),
-            ..ExecuteCommandOptions::default()
+            // A request's `workDoneToken` is used for slow commands.
+            work_done_progress_options: WorkDoneProgressOptions {
+                work_done_progress: Some(true),
+            },
         }),
         ..ServerCapabilities::default()
     }

@@ -3,25 +3,32 @@
 //!
 //! | command | arguments | result |
 //! | --- | --- | --- |
-//! | `mimic.compile` | `[{"uri", "format": "json"\|"csv"\|"text"\|"livelink"\|"gltf", "output"?}]` | `{"text"}` or `{"written": path}` (a `.glb` only to a file) |
-//! | `mimic.timeline` | `[{"uri", "format": "json"\|"text"}]` | `{"text"}` |
-//! | `mimic.plot` | `[{"uri"}]` | `{"svg"}` |
+//! | `mimic.compile` | `[{"uri"?, "format": "json"\|"csv"\|"text"\|"livelink"\|"gltf", "output"?}]` | `{"text"}` or `{"written": path}` (a `.glb` only to a file) |
+//! | `mimic.timeline` | `[{"uri"?, "format": "json"\|"text"}]` | `{"text"}` |
+//! | `mimic.plot` | `[{"uri"?}]` | `{"svg"}` |
 //!
-//! The argument may also be the object itself or a bare URI string. A
-//! program with errors gives a `RequestFailed` error whose message lists the
+//! The argument may also be the object itself or a bare URI string; without
+//! an argument (or with `null`, or an object without `uri`) a command acts
+//! on the program last opened, changed or asked about ([`crate::recent`]).
+//! Work over 200 ms shows a progress ([`crate::progress`]). A program with
+//! errors gives a `RequestFailed` error whose message lists the
 //! diagnostics (`data.diagnostics` holds them as LSP diagnostics).
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use mimic_ide::IdeDiagnostic;
 use mimic_tracks::output::Format;
 use serde_json::{Value, json};
+use tower_lsp_server::Client;
 use tower_lsp_server::jsonrpc::{self, ErrorCode};
-use tower_lsp_server::ls_types::Uri;
+use tower_lsp_server::ls_types::{ExecuteCommandParams, MessageType, Uri};
 
 use crate::convert;
-use crate::world::Ctx;
+use crate::progress::Progress;
+use crate::workspace::Roots;
+use crate::world::{Ctx, QueryError, Shared};
 
 /// The commands the server executes.
 pub const COMMANDS: [&str; 4] = [
@@ -81,27 +88,30 @@ fn field<'a>(obj: &'a Value, key: &str) -> Option<&'a str> {
 }
 
 impl Command {
-    /// Parses `command` with its `arguments`.
-    pub fn parse(command: &str, arguments: &[Value]) -> Result<Command, jsonrpc::Error> {
-        let arg = match arguments.first() {
-            Some(Value::String(s)) => json!({ "uri": s }),
-            Some(v @ Value::Object(_)) => v.clone(),
-            Some(other) => {
-                return Err(invalid(format!(
-                    "{command}: expected an object argument, got {other}"
-                )));
-            }
-            None => {
-                return Err(invalid(format!(
-                    "{command}: missing argument {{\"uri\": ...}}"
-                )));
-            }
+    /// Parses `command` with its `arguments`. The argument names the
+    /// document (see [`crate::recent::document_argument`]); without one,
+    /// `recent` gives the program last used.
+    pub fn parse(
+        command: &str,
+        arguments: &[Value],
+        recent: impl FnOnce() -> Option<Uri>,
+    ) -> Result<Command, jsonrpc::Error> {
+        if !COMMANDS.contains(&command) || command == crate::preview::COMMAND {
+            return Err(jsonrpc::Error {
+                code: ErrorCode::MethodNotFound,
+                message: format!(
+                    "unknown command {command:?} (mimic.compile, mimic.timeline, mimic.plot)"
+                )
+                .into(),
+                data: None,
+            });
+        }
+        let (uri, fields) = crate::recent::document_argument(command, arguments)?;
+        let arg = Value::Object(fields);
+        let uri = match uri {
+            Some(uri) => uri,
+            None => recent().ok_or_else(|| crate::recent::no_program(command))?,
         };
-        let uri_text =
-            field(&arg, "uri").ok_or_else(|| invalid(format!("{command}: missing \"uri\"")))?;
-        let uri: Uri = uri_text
-            .parse()
-            .map_err(|e| invalid(format!("{command}: invalid uri {uri_text:?}: {e}")))?;
         let format = field(&arg, "format");
         match command {
             "mimic.compile" if matches!(format, Some("livelink" | "gltf")) => {
@@ -150,12 +160,7 @@ impl Command {
                     "mimic.timeline: unknown format {f:?} (json, text)"
                 ))),
             },
-            "mimic.plot" => Ok(Command::Plot { uri }),
-            other => Err(jsonrpc::Error {
-                code: ErrorCode::MethodNotFound,
-                message: format!("unknown command {other:?}").into(),
-                data: None,
-            }),
+            _ => Ok(Command::Plot { uri }),
         }
     }
 
@@ -179,6 +184,85 @@ impl Command {
     }
 }
 
+/// `workspace/executeCommand` for the commands of this module: finds the
+/// document (the recent program without an argument), runs the command off
+/// the async threads with a progress for slow work, writes the output file.
+pub async fn execute(
+    client: &Client,
+    shared: &Shared,
+    params: ExecuteCommandParams,
+) -> jsonrpc::Result<Option<Value>> {
+    let cmd = Arc::new(Command::parse(&params.command, &params.arguments, || {
+        shared.lock().recent_program()
+    })?);
+    let uri = cmd.uri().clone();
+    let (path, create) = {
+        let world = shared.lock();
+        let Some(doc) = world.docs.get(&uri) else {
+            return Err(invalid(format!(
+                "{}: {} is not open; open it first (the server compiles the editor's text)",
+                cmd.name(),
+                uri.as_str()
+            )));
+        };
+        (doc.path.clone(), world.caps.work_done_progress)
+    };
+    let name = path.file_name().map_or_else(
+        || uri.as_str().to_owned(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let verb = match &*cmd {
+        Command::Compile { .. } | Command::Export { .. } => "Compiling",
+        Command::Timeline { .. } => "Laying out",
+        Command::Plot { .. } => "Plotting",
+    };
+    let token = params.work_done_progress_params.work_done_token;
+    let progress = Progress::start(client, token, create, format!("{verb} {name}"));
+    let task = cmd.clone();
+    let query = shared
+        .query(cmd.name(), &uri, move |cx| run(&task, cx, &path))
+        .await;
+    let answer = match query {
+        Ok(Some(Outcome::Write { path, text })) => {
+            let target = path.clone();
+            let result = tokio::task::spawn_blocking(move || write_atomically(&path, &text)).await;
+            match result {
+                Ok(Ok(())) => Ok(Some(json!({ "written": target.display().to_string() }))),
+                Ok(Err(e)) => Err(cannot_write(&target, &e)),
+                Err(e) => Err(cannot_write(&target, &e)),
+            }
+        }
+        Ok(None) => Err(invalid(format!(
+            "{}: {} was closed before the command ran",
+            cmd.name(),
+            uri.as_str()
+        ))),
+        Ok(Some(Outcome::Value(v))) => Ok(Some(v)),
+        Ok(Some(Outcome::Failed(e))) => Err(e),
+        Err(e) => {
+            if let QueryError::Panic(msg) = &e {
+                let text = format!(
+                    "mimic-ls: {} stopped on an internal error with {}: {msg}",
+                    cmd.name(),
+                    uri.as_str()
+                );
+                client.log_message(MessageType::ERROR, text).await;
+            }
+            Err(e.into_rpc(cmd.name()))
+        }
+    };
+    progress.finish();
+    answer
+}
+
+fn cannot_write(path: &Path, e: &dyn std::fmt::Display) -> jsonrpc::Error {
+    jsonrpc::Error {
+        code: crate::REQUEST_FAILED,
+        message: format!("mimic.compile: cannot write {}: {e}", path.display()).into(),
+        data: None,
+    }
+}
+
 /// What a command produced, before any file is written.
 pub enum Outcome {
     /// The result object.
@@ -194,30 +278,30 @@ pub enum Outcome {
     Failed(jsonrpc::Error),
 }
 
-/// Runs the command's query (on the blocking thread).
-pub fn run(cmd: &Command, cx: &mut Ctx<'_>) -> mimic_ide::Cancellable<Outcome> {
+/// Runs the command's query (on the blocking thread); `path` is the
+/// document's path (a made-up one in the workspace folder for an untitled
+/// document, see [`crate::workspace`]): relative outputs are resolved
+/// against its folder.
+pub fn run(cmd: &Command, cx: &mut Ctx<'_>, path: &Path) -> mimic_ide::Cancellable<Outcome> {
     let result = match cmd {
         Command::Compile { format, .. } => cx.snap.compile(cx.file, *format)?,
         Command::Timeline { json, .. } => cx.snap.timeline(cx.file, *json)?,
-        Command::Export { format, output, .. } => return export(*format, output.as_deref(), cx),
+        Command::Export { format, output, .. } => {
+            return export(*format, output.as_deref(), cx, path);
+        }
         Command::Plot { .. } => cx.snap.plot_svg(cx.file)?,
     };
     let text = match result {
         Ok(text) => text,
-        Err(diags) => return Ok(Outcome::Failed(failure(cmd.name(), &diags, cx)?)),
+        Err(diags) => return Ok(Outcome::Failed(failure(cmd.name(), &diags, cx, path)?)),
     };
     Ok(match cmd {
         Command::Compile {
             output: Some(out), ..
-        } => {
-            let base = crate::documents::uri_to_path(&cx.uri);
-            let path = if out.is_absolute() {
-                out.clone()
-            } else {
-                base.parent().unwrap_or(Path::new(".")).join(out)
-            };
-            Outcome::Write { path, text }
-        }
+        } => Outcome::Write {
+            path: beside(path, out),
+            text,
+        },
         Command::Compile { .. } | Command::Timeline { .. } | Command::Export { .. } => {
             Outcome::Value(json!({ "text": text }))
         }
@@ -231,25 +315,23 @@ fn export(
     format: mimic_ide::ExportFormat,
     output: Option<&Path>,
     cx: &mut Ctx<'_>,
+    base: &Path,
 ) -> mimic_ide::Cancellable<Outcome> {
-    let base = crate::documents::uri_to_path(&cx.uri);
     let name = base
         .file_stem()
         .map_or_else(|| "mimic".to_string(), |s| s.to_string_lossy().into_owned());
     let bytes = match cx.snap.export(cx.file, format, &name)? {
         Ok(bytes) => bytes,
-        Err(diags) => return Ok(Outcome::Failed(failure("mimic.compile", &diags, cx)?)),
+        Err(diags) => {
+            return Ok(Outcome::Failed(failure("mimic.compile", &diags, cx, base)?));
+        }
     };
     let Some(out) = output else {
         return Ok(Outcome::Value(
             json!({ "text": String::from_utf8_lossy(&bytes) }),
         ));
     };
-    let path = if out.is_absolute() {
-        out.to_path_buf()
-    } else {
-        base.parent().unwrap_or(Path::new(".")).join(out)
-    };
+    let path = beside(base, out);
     Ok(match write_atomically(&path, &bytes) {
         Ok(()) => Outcome::Value(json!({ "written": path.display().to_string() })),
         Err(e) => Outcome::Failed(jsonrpc::Error {
@@ -265,8 +347,14 @@ fn failure(
     name: &str,
     diags: &[IdeDiagnostic],
     cx: &mut Ctx<'_>,
+    path: &Path,
 ) -> mimic_ide::Cancellable<jsonrpc::Error> {
-    let path = crate::documents::uri_to_path(&cx.uri);
+    // An untitled document is named by its URI, not its made-up path.
+    let shown = if Roots::is_file(&cx.uri) {
+        path.display().to_string()
+    } else {
+        cx.uri.as_str().to_owned()
+    };
     let mut lines = Vec::with_capacity(diags.len());
     let mut data = Vec::with_capacity(diags.len());
     for d in diags {
@@ -278,7 +366,7 @@ fn failure(
         };
         lines.push(format!(
             "{}:{}:{}: {sev}[{}]: {}",
-            path.display(),
+            shown,
             pos.line + 1,
             pos.character + 1,
             d.code,
@@ -298,6 +386,15 @@ fn failure(
         message: message.into(),
         data: Some(json!({ "diagnostics": data })),
     })
+}
+
+/// `out` as given, or relative to the folder of the document at `document`.
+fn beside(document: &Path, out: &Path) -> PathBuf {
+    if out.is_absolute() {
+        out.to_path_buf()
+    } else {
+        document.parent().unwrap_or(Path::new(".")).join(out)
+    }
 }
 
 /// Writes `text` to `path` atomically: a temporary file in the same folder,
@@ -328,14 +425,15 @@ mod tests {
     #[test]
     fn parse_compile() {
         let args = [json!({"uri": "file:///a/b.mimic", "format": "csv", "output": "/tmp/x.csv"})];
-        let cmd = Command::parse("mimic.compile", &args).map_err(|e| e.message.to_string());
+        let cmd =
+            Command::parse("mimic.compile", &args, || None).map_err(|e| e.message.to_string());
         assert!(matches!(
             cmd,
             Ok(Command::Compile { format: Format::Csv, output: Some(ref p), .. }) if p == Path::new("/tmp/x.csv")
         ));
         let glb = [json!({"uri": "file:///a/b.mimic", "format": "gltf", "output": "face.GLB"})];
         assert!(matches!(
-            Command::parse("mimic.compile", &glb),
+            Command::parse("mimic.compile", &glb, || None),
             Ok(Command::Export {
                 format: mimic_ide::ExportFormat::Glb,
                 ..
@@ -343,7 +441,7 @@ mod tests {
         ));
         let text = [json!({"uri": "file:///a/b.mimic", "format": "gltf"})];
         assert!(matches!(
-            Command::parse("mimic.compile", &text),
+            Command::parse("mimic.compile", &text, || None),
             Ok(Command::Export {
                 format: mimic_ide::ExportFormat::Gltf,
                 output: None,
@@ -352,37 +450,64 @@ mod tests {
         ));
         let take = [json!({"uri": "file:///a/b.mimic", "format": "livelink"})];
         assert!(matches!(
-            Command::parse("mimic.compile", &take),
+            Command::parse("mimic.compile", &take, || None),
             Ok(Command::Export {
                 format: mimic_ide::ExportFormat::Livelink,
                 ..
             })
         ));
-        let bare = Command::parse("mimic.plot", &[json!("file:///a.mimic")]).map_err(|e| e.code);
+        let bare =
+            Command::parse("mimic.plot", &[json!("file:///a.mimic")], || None).map_err(|e| e.code);
         assert!(matches!(bare, Ok(Command::Plot { .. })));
     }
 
     #[test]
     fn parse_errors() {
-        let e = Command::parse("mimic.compile", &[])
+        let e = Command::parse("mimic.compile", &[], || None)
             .map(|_| ())
             .map_err(|e| e.code);
         assert_eq!(e, Err(ErrorCode::InvalidParams));
         let e = Command::parse(
             "mimic.compile",
             &[json!({"uri": "file:///a", "format": "xml"})],
+            || None,
         );
         assert!(e.is_err());
         let e = Command::parse(
             "mimic.timeline",
             &[json!({"uri": "file:///a", "format": "csv"})],
+            || None,
         );
         assert!(e.is_err());
-        let e = Command::parse("mimic.nope", &[json!({"uri": "file:///a"})])
+        let e = Command::parse("mimic.nope", &[json!({"uri": "file:///a"})], || None)
             .map(|_| ())
             .map_err(|e| e.code);
         assert_eq!(e, Err(ErrorCode::MethodNotFound));
-        assert!(Command::parse("mimic.plot", &[json!(3)]).is_err());
+        assert!(Command::parse("mimic.plot", &[json!(3)], || None).is_err());
+        // `null` used to get a serde message; now it means "the recent program".
+        let e = Command::parse("mimic.compile", &[Value::Null], || None)
+            .map(|_| ())
+            .map_err(|e| e.message.to_string());
+        assert_eq!(
+            e,
+            Err("mimic.compile: no MIMIC program is open; open one, or pass its URI as the argument".into())
+        );
+    }
+
+    #[test]
+    fn without_an_argument_the_recent_program() {
+        let recent = || "file:///r.mimic".parse::<Uri>().ok();
+        for args in [vec![], vec![Value::Null], vec![json!({"format": "csv"})]] {
+            let cmd = Command::parse("mimic.compile", &args, recent).map_err(|e| e.message);
+            let uri = cmd.as_ref().map(|c| c.uri().as_str().to_owned());
+            assert_eq!(uri.as_deref(), Ok("file:///r.mimic"), "{args:?}");
+        }
+        let given = Command::parse("mimic.plot", &[json!("file:///g.mimic")], recent)
+            .map(|c| c.uri().as_str().to_owned())
+            .map_err(|e| e.message);
+        assert_eq!(given.as_deref(), Ok("file:///g.mimic"));
+        let timeline = Command::parse("mimic.timeline", &[], recent).map_err(|e| e.message);
+        assert!(matches!(timeline, Ok(Command::Timeline { json: true, .. })));
     }
 
     #[test]

@@ -5,7 +5,9 @@
 //! edits ([`documents`]), position encodings and type conversions
 //! ([`convert`]), client settings ([`config`]), capabilities ([`capabilities`]), the state and the off-thread
 //! queries ([`world`]), debounced diagnostics ([`diagnostics`]), commands
-//! ([`commands`]) and the `LanguageServer` glue ([`server`]).
+//! ([`commands`], on the program of [`recent`] when they name none),
+//! progress ([`progress`]), the workspace folder ([`workspace`]), log
+//! texts ([`messages`]) and the `LanguageServer` glue ([`server`]).
 
 pub mod capabilities;
 pub mod commands;
@@ -13,8 +15,13 @@ pub mod config;
 pub mod convert;
 pub mod diagnostics;
 pub mod documents;
+pub mod messages;
 pub mod preview;
+pub mod progress;
+pub mod project_file;
+pub mod recent;
 pub mod server;
+pub mod workspace;
 pub mod world;
 
 /// The JSON-RPC error of a request that was valid but could not be

@@ -1,7 +1,8 @@
 //! The live preview inside the language server (see `docs/preview.md`).
 //!
 //! `workspace/executeCommand` `mimic.preview` (argument: the document's URI,
-//! or `{"uri", "quiet"}`; none: the document edited last) starts a preview
+//! or `{"uri", "quiet"}`; none: the program last opened, changed or asked
+//! about, see [`crate::recent`]) starts a preview
 //! server for an open program and answers `{"url"}`; unless `quiet`, the
 //! URL is also sent with `window/showMessage` for clients that show no
 //! command result. Every edit of any document rebuilds the open previews
@@ -40,8 +41,6 @@ const DEBOUNCE: Duration = Duration::from_millis(5);
 #[derive(Default)]
 pub struct Previews {
     open: Mutex<HashMap<Uri, Arc<Preview>>>,
-    /// The program edited last (the document of a command without argument).
-    last: Mutex<Option<Uri>>,
 }
 
 struct Preview {
@@ -64,14 +63,7 @@ impl Previews {
 
 /// A document changed: every open preview is rebuilt (a program's preview
 /// also depends on its `.xpr` files and `mimic.toml`).
-pub fn changed(shared: &Shared, uri: &Uri) {
-    if Language::detect("", &uri_to_path(uri)) == Language::Mimic {
-        *shared
-            .preview
-            .last
-            .lock()
-            .unwrap_or_else(|e| e.into_inner()) = Some(uri.clone());
-    }
+pub fn changed(shared: &Shared, _uri: &Uri) {
     for preview in shared.preview.list() {
         preview.changed.notify_one();
     }
@@ -87,41 +79,17 @@ fn invalid(message: String) -> jsonrpc::Error {
 
 /// The document and the `quiet` flag of the command's argument.
 fn target(shared: &Shared, arguments: &[Value]) -> Result<(Uri, bool), jsonrpc::Error> {
-    let (text, quiet) = match arguments.first() {
-        Some(Value::String(s)) => (Some(s.clone()), false),
-        Some(Value::Object(o)) => (
-            o.get("uri").and_then(Value::as_str).map(str::to_owned),
-            o.get("quiet").and_then(Value::as_bool).unwrap_or(false),
-        ),
-        None | Some(Value::Null) => (None, false),
-        Some(other) => {
-            return Err(invalid(format!(
-                "{COMMAND}: expected the document's URI, got {other}"
-            )));
-        }
-    };
-    let uri = match text {
-        Some(text) => text
-            .parse::<Uri>()
-            .map_err(|e| invalid(format!("{COMMAND}: invalid uri {text:?}: {e}")))?,
-        None => {
-            let last = shared
-                .preview
-                .last
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .clone();
-            let world = shared.lock();
-            last.filter(|u| world.docs.get(u).is_some())
-                .or_else(|| {
-                    world
-                        .docs
-                        .iter()
-                        .find(|(_, d)| d.language == Language::Mimic)
-                        .map(|(u, _)| u.clone())
-                })
-                .ok_or_else(|| invalid(format!("{COMMAND}: no MIMIC program is open")))?
-        }
+    let (uri, fields) = crate::recent::document_argument(COMMAND, arguments)?;
+    let quiet = fields
+        .get("quiet")
+        .and_then(Value::as_bool)
+        .unwrap_or(false);
+    let uri = match uri {
+        Some(uri) => uri,
+        None => shared
+            .lock()
+            .recent_program()
+            .ok_or_else(|| crate::recent::no_program(COMMAND))?,
     };
     Ok((uri, quiet))
 }

@@ -9,7 +9,7 @@ use tower_lsp_server::ls_types::*;
 use tower_lsp_server::{Client, LanguageServer};
 
 use crate::capabilities::{capabilities, client_caps, file_watchers};
-use crate::commands::{self, Command, Outcome};
+use crate::commands;
 use crate::config::settings_from_json;
 use crate::convert::{self, Encoding, FileLoc};
 use crate::documents::{Document, Language, uri_to_path};
@@ -150,6 +150,7 @@ impl LanguageServer for Server {
             world.enc = enc;
             world.caps = caps;
             world.settings_given = config.is_some();
+            world.roots = crate::workspace::Roots::from_initialize(&params);
             if let Some((c, _)) = &config {
                 world.host.set_settings(c.clone());
                 world.config = c.clone();
@@ -196,9 +197,9 @@ impl LanguageServer for Server {
 
     async fn did_open(&self, params: DidOpenTextDocumentParams) {
         let doc = params.text_document;
-        let path = uri_to_path(&doc.uri);
         {
             let mut world = self.shared.lock();
+            let path = world.roots.document_path(&doc.uri);
             let rope = ropey::Rope::from_str(&doc.text);
             let file = world.host.set_file_text(&path, Arc::from(doc.text));
             let language = Language::detect(&doc.language_id, &path);
@@ -213,6 +214,7 @@ impl LanguageServer for Server {
                 },
             );
             world.closed.remove(&doc.uri);
+            world.touch(&doc.uri);
             world.dirty.insert(doc.uri);
         }
         self.shared.changed.notify_one();
@@ -237,16 +239,14 @@ impl LanguageServer for Server {
                 let (path, text) = (doc.path.clone(), doc.text());
                 world.host.set_file_text(&path, text);
                 world.dirty.insert(uri.clone());
+                world.touch(&uri);
             }
             problem
         };
         self.shared.changed.notify_one();
         crate::preview::changed(&self.shared, &uri);
         if let Some(p) = problem {
-            let text = format!(
-                "mimic-ls: didChange {} (version {version}): {p:?}",
-                uri.as_str()
-            );
+            let text = crate::messages::change_problem(&uri, version, &p);
             self.log(MessageType::WARNING, text).await;
         }
     }
@@ -579,39 +579,6 @@ impl LanguageServer for Server {
         if params.command == crate::preview::COMMAND {
             return crate::preview::execute(&self.client, &self.shared, params.arguments).await;
         }
-        let cmd = Arc::new(Command::parse(&params.command, &params.arguments)?);
-        let uri = cmd.uri().clone();
-        let run = cmd.clone();
-        let outcome = self
-            .query(cmd.name(), &uri, move |cx| commands::run(&run, cx))
-            .await?;
-        match outcome {
-            None => Err(commands::invalid(format!(
-                "{}: {} is not open",
-                cmd.name(),
-                uri.as_str()
-            ))),
-            Some(Outcome::Value(v)) => Ok(Some(v)),
-            Some(Outcome::Failed(e)) => Err(e),
-            Some(Outcome::Write { path, text }) => {
-                let written = path.clone();
-                let result =
-                    tokio::task::spawn_blocking(move || commands::write_atomically(&path, &text))
-                        .await;
-                match result {
-                    Ok(Ok(())) => Ok(Some(
-                        serde_json::json!({ "written": written.display().to_string() }),
-                    )),
-                    Ok(Err(e)) => Err(failed(format!(
-                        "mimic.compile: cannot write {}: {e}",
-                        written.display()
-                    ))),
-                    Err(e) => Err(failed(format!(
-                        "mimic.compile: cannot write {}: {e}",
-                        written.display()
-                    ))),
-                }
-            }
-        }
+        commands::execute(&self.client, &self.shared, params).await
     }
 }

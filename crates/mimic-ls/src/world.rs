@@ -39,6 +39,8 @@ pub struct ClientCaps {
     pub lens_refresh: bool,
     /// `workspace/semanticTokens/refresh`.
     pub tokens_refresh: bool,
+    /// `window/workDoneProgress/create` (`window.workDoneProgress`).
+    pub work_done_progress: bool,
 }
 
 /// Everything behind the lock.
@@ -61,6 +63,10 @@ pub struct World {
     pub closed: HashSet<Uri>,
     /// What was published last, per URI.
     pub published: HashMap<Uri, Vec<tower_lsp_server::ls_types::Diagnostic>>,
+    /// The programs last opened, changed or asked about.
+    pub recent: crate::recent::Recent,
+    /// The workspace folder (fixed at `initialize`).
+    pub roots: crate::workspace::Roots,
 }
 
 impl World {
@@ -76,7 +82,19 @@ impl World {
             dirty: HashSet::new(),
             closed: HashSet::new(),
             published: HashMap::new(),
+            recent: crate::recent::Recent::default(),
+            roots: crate::workspace::Roots::default(),
         }
+    }
+
+    /// Records that `uri` was opened, changed or asked about.
+    pub fn touch(&mut self, uri: &Uri) {
+        self.recent.touch(&self.docs, uri);
+    }
+
+    /// The program a command without a document acts on.
+    pub fn recent_program(&self) -> Option<Uri> {
+        self.recent.pick(&self.docs)
     }
 
     /// The URI of a file: the open document's own URI, else one made from the path.
@@ -241,7 +259,8 @@ impl Shared {
         F: FnOnce(&mut Ctx<'_>) -> Cancellable<T> + Send + 'static,
     {
         let (snap, file, rope, enc, caps, config, open) = {
-            let world = self.lock();
+            let mut world = self.lock();
+            world.touch(uri);
             let Some(doc) = world.docs.get(uri) else {
                 return Ok(None);
             };

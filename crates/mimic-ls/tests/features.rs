@@ -61,11 +61,19 @@ fn compile_writes_output_and_reports_errors() {
             .is_some_and(|m| m.contains("bad.mimic:1:")),
         "{err}"
     );
-    let unknown = c.request(
+    // Without an argument: the program used last, the broken one.
+    let recent = c.request(
         "workspace/executeCommand",
         json!({ "command": "mimic.compile", "arguments": [] }),
     );
-    assert_eq!(unknown.expect_err("no argument")["code"], -32602);
+    let err = recent.expect_err("the recent program has errors");
+    assert_eq!(err["code"], -32803);
+    assert!(
+        err["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("bad.mimic:1:")),
+        "{err}"
+    );
     assert!(c.shutdown().success());
 }
 

@@ -196,6 +196,11 @@ fn with_uri(arg: &Value, uri: &Uri) -> Value {
             if map.get("uri").is_none_or(Value::is_null) {
                 map.insert("uri".to_owned(), uri.as_str().into());
             }
+            // `file` is the path the analysis knows the document by; a
+            // document that is not a file (untitled) has a made-up one.
+            if !crate::workspace::Roots::is_file(uri) {
+                map.remove("file");
+            }
             Value::Object(map)
         }
         other => other.clone(),
