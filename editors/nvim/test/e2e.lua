@@ -8,17 +8,26 @@
 --   diagnostics   an error on the `broken` line with a code like E0123
 --   hover         on the first `[`: "parallel" and "0 s → 132 s";
 --                 on main's `{`: "sequence" and "0 s → 262 s"
---   code lens     at least one title containing "→"
+--   code lens     at least one title containing "→"; vim.lsp.codelens
+--                 shows the lenses, and every lens command the server
+--                 executes runs without error
+--   quick fix     in a project with profile "paper", `jwa` is an error; the
+--                 code action "… `jaw`" applied fixes the line and the error
 --   rename        `blink` -> `wink` changes the definition and both uses
 --   compile       :MimicCompile json (new buffer, at the rate of the project's
---                 mimic.toml: the plugin sends no rate) and csv (written to a file)
+--                 mimic.toml: the plugin sends no rate) and csv (written to a file);
+--                 the user command :MimicCompile itself; mimic.compile sent with
+--                 no arguments at all (as Helix sends it) compiles the program
+--                 last used
 --   plot          mimic.plot returns an SVG
 --   preview       :MimicPreview opens the page's URL (vim.ui.open) and sends
 --                 the cursor as mimic/previewCursor
 --   .xpr          the expression file's buffer attaches to the same client and
---                 gets its own diagnostics; written while not attached, the
---                 plugin's didChangeWatchedFiles makes the server re-read it
---   mimic.toml    written with an unknown profile: E0701 on the program;
+--                 gets its own diagnostics, edited and after :write; written
+--                 while not attached, the plugin's didChangeWatchedFiles makes
+--                 the server re-read it
+--   mimic.toml    written with an unknown profile: E0701 in mimic.toml (with
+--                 the program as a related location), none on the program;
 --                 written back: the error goes
 -- Prints one line per check and exits non-zero if any fails.
 
@@ -222,6 +231,54 @@ check('rename a def macro updates every use', function()
   assert(count('wink') == 3, 'expected wink 3 times, found ' .. count('wink'))
 end)
 
+check('quick fix: applying "… `jaw`" fixes `jwa`', function()
+  local fixdir = vim.fn.tempname()
+  vim.fn.mkdir(fixdir, 'p')
+  vim.fn.writefile({ 'profile = "paper"' }, fixdir .. '/mimic.toml')
+  vim.fn.writefile({ 'main { jwa <in=1,value=0.5>; }' }, fixdir .. '/fix.mimic')
+  vim.cmd.edit(vim.fn.fnameescape(fixdir .. '/fix.mimic'))
+  local fbuf = vim.api.nvim_get_current_buf()
+  local fclient
+  assert(vim.wait(TIMEOUT, function()
+    fclient = mimic.client(fbuf)
+    return fclient ~= nil and fclient.initialized
+  end, 50), 'mimic-ls did not attach to fix.mimic')
+  local diags
+  assert(vim.wait(TIMEOUT, function()
+    diags = vim.diagnostic.get(fbuf, { severity = vim.diagnostic.severity.ERROR })
+    return #diags > 0
+  end, 50), 'no error on `jwa`')
+  local lsp_diags = vim.tbl_map(function(d)
+    return d.user_data and d.user_data.lsp or d
+  end, diags)
+  local d = lsp_diags[1]
+  local resp = assert(fclient:request_sync('textDocument/codeAction', {
+    textDocument = { uri = vim.uri_from_bufnr(fbuf) },
+    range = d.range,
+    context = { diagnostics = lsp_diags, only = { 'quickfix' } },
+  }, TIMEOUT, fbuf))
+  assert(not resp.err, vim.inspect(resp.err))
+  local chosen
+  for _, action in ipairs(resp.result or {}) do
+    if action.title:find('`jaw`', 1, true) and action.edit then
+      chosen = action
+      break
+    end
+  end
+  assert(chosen, 'no quick fix to `jaw`: ' .. vim.inspect(resp.result))
+  say('     ' .. chosen.title)
+  vim.lsp.util.apply_workspace_edit(chosen.edit, fclient.offset_encoding)
+  local line = vim.api.nvim_buf_get_lines(fbuf, 0, 1, false)[1]
+  assert(line == 'main { jaw <in=1,value=0.5>; }', 'after the fix: ' .. line)
+  assert(vim.wait(TIMEOUT, function()
+    return #vim.diagnostic.get(fbuf, { severity = vim.diagnostic.severity.ERROR }) == 0
+  end, 50), 'errors remain: ' .. vim.inspect(vim.diagnostic.get(fbuf)))
+  vim.api.nvim_set_current_buf(buf)
+  vim.api.nvim_buf_delete(fbuf, { force = true })
+  fclient:stop(true)
+  vim.fn.delete(fixdir, 'rf')
+end)
+
 -- Compile needs an error-free program: drop the broken definition.
 local clean = check('removing the error clears the error diagnostics', function()
   local line = find('def broken')
@@ -243,6 +300,27 @@ local function wait_for(fn)
 end
 
 if clean then
+  -- The lens on `main` compiles: it needs the error-free program.
+  check('vim.lsp.codelens shows the lenses; their server commands run', function()
+    vim.lsp.codelens.refresh({ bufnr = buf })
+    local lenses
+    assert(vim.wait(TIMEOUT, function()
+      lenses = vim.lsp.codelens.get(buf)
+      return #lenses > 0
+    end, 50), 'vim.lsp.codelens.get() stayed empty')
+    local advertised = vim.tbl_get(client.server_capabilities, 'executeCommandProvider', 'commands') or {}
+    local ran = 0
+    for _, lens in ipairs(lenses) do
+      local cmd = lens.command
+      if cmd and vim.tbl_contains(advertised, cmd.command) then
+        request('workspace/executeCommand', { command = cmd.command, arguments = cmd.arguments })
+        ran = ran + 1
+      end
+    end
+    say(('     %d lenses, %d server commands run'):format(#lenses, ran))
+    assert(ran > 0, 'no lens runs a server command: ' .. vim.inspect(lenses))
+  end)
+
   check(':MimicCompile json opens the tracks in a new buffer', function()
     local out = wait_for(function(done)
       mimic.compile(buf, 'json', nil, done)
@@ -283,6 +361,29 @@ if clean then
     assert(first:find('^Timecode,BlendShapeCount,EyeBlinkLeft'), 'not a take: ' .. first:sub(1, 120))
     vim.cmd('only')
     vim.api.nvim_set_current_buf(buf)
+  end)
+
+  check('the user command :MimicCompile opens the tracks', function()
+    local before = #vim.api.nvim_list_bufs()
+    vim.cmd('MimicCompile json')
+    local out
+    assert(vim.wait(TIMEOUT, function()
+      out = vim.api.nvim_get_current_buf()
+      return #vim.api.nvim_list_bufs() > before and out ~= buf
+    end, 50), ':MimicCompile opened no buffer')
+    local text = table.concat(vim.api.nvim_buf_get_lines(out, 0, -1, false), '\n')
+    assert(text:find('"jaw"'), 'no tracks: ' .. text:sub(1, 120))
+    vim.cmd('only')
+    vim.api.nvim_set_current_buf(buf)
+  end)
+
+  check('mimic.compile without arguments (as Helix sends it) compiles the program last used', function()
+    -- Asked about the program: it is the one used last.
+    request('textDocument/hover', { textDocument = { uri = uri }, position = { line = 0, character = 0 } })
+    local resp = client:request_sync('workspace/executeCommand', { command = 'mimic.compile' }, TIMEOUT, buf)
+    assert(resp and not resp.err, vim.inspect(resp))
+    local text = resp.result and resp.result.text or ''
+    assert(text:find('"eyelid_right"') and text:find('"rate":%s*30[,}%s]'), 'not the program: ' .. text:sub(1, 120))
   end)
 
   check('mimic.plot returns an SVG', function()
@@ -374,6 +475,19 @@ if clean then
     wait_code(xbuf, 'E0401', false)
   end)
 
+  check('.xpr: diagnostics after :write of the attached buffer', function()
+    assert(xbuf, 'no .xpr buffer')
+    vim.api.nvim_buf_set_lines(xbuf, 0, -1, false, { 'jaw 0.2', 'eyelid_left' })
+    vim.cmd('silent write')
+    local d = wait_code(xbuf, 'E0401', true)[1]
+    assert(d.lnum == 1, 'E0401 on line ' .. (d.lnum + 1))
+    wait_code(buf, 'E0404', true)
+    vim.api.nvim_buf_set_lines(xbuf, 0, -1, false, xpr_good)
+    vim.cmd('silent write')
+    wait_code(xbuf, 'E0401', false)
+    wait_code(buf, 'E0404', false)
+  end)
+
   check('.xpr written while not attached: the server re-reads it (didChangeWatchedFiles)', function()
     assert(xbuf, 'no .xpr buffer')
     -- Closed for the server: from now on it reads the file on disk, and
@@ -401,10 +515,18 @@ if clean then
     vim.api.nvim_buf_set_lines(tbuf, 0, -1, false, { 'rate = 30', 'profile = "nope"' })
     vim.cmd('silent write')
     assert(#watched == 1 and watched[1].changes[1].uri == vim.uri_from_fname(dir .. '/mimic.toml'), vim.inspect(watched))
-    wait_code(buf, 'E0701', true)
+    -- Published in mimic.toml (not attached: Neovim keeps it by URI), not
+    -- at 1:1 of the program.
+    local d = wait_code(tbuf, 'E0701', true)[1]
+    local related = vim.tbl_get(d, 'user_data', 'lsp', 'relatedInformation') or {}
+    local names = vim.tbl_map(function(r)
+      return r.location.uri
+    end, related)
+    assert(vim.tbl_contains(names, uri), 'the program is no related location: ' .. vim.inspect(related))
+    wait_code(buf, 'E0701', false)
     vim.api.nvim_buf_set_lines(tbuf, 0, -1, false, toml_good)
     vim.cmd('silent write')
-    wait_code(buf, 'E0701', false)
+    wait_code(tbuf, 'E0701', false)
   end)
   client.notify = notify
 end

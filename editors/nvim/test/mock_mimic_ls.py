@@ -20,6 +20,7 @@ from urllib.parse import unquote, urlparse
 docs = {}
 disk = {}  # path -> text as last read (None: missing)
 init_rate = None
+recent = None  # the program last opened, changed or asked about
 
 
 def path_of(uri):
@@ -83,9 +84,16 @@ def publish(uri):
     if uri.endswith(".xpr"):
         diags = [error(i, "E0401", "malformed line") for i in bad_xpr_lines(docs[uri])]
     else:
-        if 'profile = "nope"' in project(uri):
-            diags.append(error(0, "E0701", "unknown profile `nope`"))
+        # Like the server, a broken mimic.toml gets its error itself (see
+        # publish_projects), not the programs.
         for i, line in enumerate(docs[uri].split("\n")):
+            for m in re.finditer(r"\bjwa\b", line):
+                diags.append({
+                    "range": {"start": {"line": i, "character": m.start()},
+                              "end": {"line": i, "character": m.end()}},
+                    "severity": 1, "code": "E0101", "source": "mimic",
+                    "message": "unknown name `jwa`",
+                })
             if line.startswith("def broken"):
                 diags.append({
                     "range": {"start": {"line": i, "character": 13}, "end": {"line": i, "character": 16}},
@@ -101,9 +109,31 @@ def publish(uri):
           "params": {"uri": uri, "diagnostics": diags}})
 
 
+def publish_projects():
+    """The error of each broken mimic.toml beside an open program, with the
+    programs as related locations; an empty list for the others."""
+    users = {}
+    for uri in docs:
+        if not uri.endswith(".xpr"):
+            toml = os.path.join(os.path.dirname(path_of(uri)), "mimic.toml")
+            users.setdefault(toml, []).append(uri)
+    for toml, programs in users.items():
+        diags = []
+        if 'profile = "nope"' in (file_text(toml) or ""):
+            diag = error(1, "E0701", "unknown profile `nope`")
+            zero = {"line": 0, "character": 0}
+            diag["relatedInformation"] = [
+                {"location": {"uri": p, "range": {"start": zero, "end": zero}},
+                 "message": "uses this project file"} for p in programs]
+            diags.append(diag)
+        send({"jsonrpc": "2.0", "method": "textDocument/publishDiagnostics",
+              "params": {"uri": "file://" + toml, "diagnostics": diags}})
+
+
 def publish_all():
     for uri in list(docs):
         publish(uri)
+    publish_projects()
 
 
 def word_at(text, line, character):
@@ -115,15 +145,18 @@ def word_at(text, line, character):
 
 
 def handle(msg):
-    global init_rate
+    global init_rate, recent
     method, params = msg.get("method"), msg.get("params") or {}
     if method == "initialize":
         init_rate = ((params.get("initializationOptions") or {}).get("mimic") or {}).get("rate")
         return {"capabilities": {
-            "textDocumentSync": 1, "hoverProvider": True, "renameProvider": True,
+            "textDocumentSync": 1, "hoverProvider": True, "renameProvider": True, "codeActionProvider": True,
             "codeLensProvider": {"resolveProvider": False},
             "executeCommandProvider": {"commands": ["mimic.compile", "mimic.plot", "mimic.preview"]},
         }, "serverInfo": {"name": "mock-mimic-ls"}}
+    uri = (params.get("textDocument") or {}).get("uri", "")
+    if uri in docs and not uri.endswith(".xpr") or method == "textDocument/didOpen":
+        recent = uri if not uri.endswith(".xpr") else recent
     if method == "textDocument/didOpen":
         docs[params["textDocument"]["uri"]] = params["textDocument"]["text"]
         publish_all()
@@ -148,7 +181,17 @@ def handle(msg):
     elif method == "textDocument/codeLens":
         zero = {"line": 2, "character": 0}
         return [{"range": {"start": zero, "end": zero},
-                 "command": {"title": "sequence 0 s → 262 s", "command": ""}}]
+                 "command": {"title": "sequence 0 s → 262 s", "command": "mimic.compile",
+                             "arguments": [{"uri": params["textDocument"]["uri"], "format": "json"}]}}]
+    elif method == "textDocument/codeAction":
+        uri = params["textDocument"]["uri"]
+        actions = []
+        for d in params["context"]["diagnostics"]:
+            if d.get("code") == "E0101":
+                actions.append({"title": "Change to `jaw`", "kind": "quickfix", "isPreferred": True,
+                                "diagnostics": [d],
+                                "edit": {"changes": {uri: [{"range": d["range"], "newText": "jaw"}]}}})
+        return actions
     elif method == "textDocument/rename":
         uri = params["textDocument"]["uri"]
         text = docs[uri]
@@ -161,7 +204,13 @@ def handle(msg):
                               "newText": params["newName"]})
         return {"changes": {uri: edits}}
     elif method == "workspace/executeCommand":
-        arg = params["arguments"][0]
+        # No argument (Helix): the program last used.
+        arg = (params.get("arguments") or [None])[0] or {}
+        if isinstance(arg, str):
+            arg = {"uri": arg}
+        arg = dict(arg)
+        arg.setdefault("uri", recent)
+        arg.setdefault("format", "json")
         if params["command"] == "mimic.plot":
             return {"svg": '<svg xmlns="http://www.w3.org/2000/svg"></svg>'}
         if params["command"] == "mimic.preview":
