@@ -150,9 +150,9 @@ fuzz_target!(|project: Project| {
             }
         }
 
-        if let Some(formatted) = mimic_ide::format::format_text(text) {
+        if let Some(formatted) = mimic_fmt::format_text(text) {
             assert_eq!(
-                mimic_ide::format::format_text(&formatted).as_deref(),
+                mimic_fmt::format_text(&formatted).as_deref(),
                 Some(formatted.as_str()),
                 "formatting is not idempotent"
             );

@@ -38,7 +38,7 @@ mod completion;
 mod db;
 mod diagnostics;
 mod folding;
-pub mod format;
+mod format;
 mod host;
 mod hover;
 mod index;
@@ -60,7 +60,6 @@ mod util;
 #[cfg(test)]
 mod fixture;
 
-pub use format::format_text;
 pub use host::{AnalysisHost, Cancellable, Cancelled, Snapshot};
 pub use line_index::{LineIndex, PositionEncoding};
 pub use mimic_analysis::{Decimal, Fix, Overrides, ParamFill};

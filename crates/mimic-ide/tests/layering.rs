@@ -56,8 +56,10 @@ fn lower_layers_never_depend_on_higher_ones() {
     // Each layer and the workspace crates it may use (mimic-files is the
     // bounded file access below everything; the exporters and the preview
     // stand beside tracks, below the IDE).
-    let layers: [(&str, &[&str]); 4] = [
+    let layers: [(&str, &[&str]); 5] = [
         ("mimic-syntax", &["mimic-files"]),
+        // The formatter works on the syntax tree alone.
+        ("mimic-fmt", &["mimic-syntax"]),
         ("mimic-analysis", &["mimic-syntax", "mimic-files"]),
         (
             "mimic-tracks",
@@ -99,11 +101,16 @@ fn the_ide_has_no_lsp_types() {
 }
 
 #[test]
-fn syntax_analysis_and_tracks_do_no_io_of_their_own() {
+fn syntax_formatter_analysis_and_tracks_do_no_io_of_their_own() {
     // The only places that touch the file system: the loader of expression
     // files and the search for mimic.toml.
     let allowed = ["mimic-analysis/src/lib.rs", "mimic-analysis/src/config.rs"];
-    for name in ["mimic-syntax", "mimic-analysis", "mimic-tracks"] {
+    for name in [
+        "mimic-syntax",
+        "mimic-fmt",
+        "mimic-analysis",
+        "mimic-tracks",
+    ] {
         for (path, code) in sources(name) {
             let shown = path.to_string_lossy().replace('\\', "/");
             if allowed.iter().any(|a| shown.ends_with(a)) {

@@ -34,7 +34,7 @@ fn format_file(path: &std::path::Path, check: bool) -> Exit {
             return Exit::Failure;
         }
     };
-    let Some(formatted) = mimic_ide::format::format_text(&source) else {
+    let Some(formatted) = mimic_fmt::format_text(&source) else {
         let parse = mimic_syntax::parse(&source);
         let diagnostics: Vec<Diagnostic> = parse.errors().iter().map(Diagnostic::from).collect();
         let name = path.display().to_string();

@@ -45,7 +45,7 @@ pub struct Args {
 
 /// The project's canonical layout for a program's text.
 fn format_program(text: &str) -> Option<String> {
-    mimic_ide::format::format_text(text)
+    mimic_fmt::format_text(text)
 }
 
 fn usage(message: String) -> Exit {

@@ -1,10 +1,6 @@
-//! Formatter tests: layout fixtures, idempotence, meaning preserved on
-//! every example and conformance case, comments kept, CRLF.
-
-use std::path::{Path, PathBuf};
+//! Layout tests: small programs and their canonical layout, CRLF.
 
 use expect_test::{Expect, expect};
-use mimic_analysis::{Config, FsLoader, analyze};
 
 use super::format_text;
 
@@ -115,102 +111,6 @@ fn crlf_input_keeps_crlf() {
     );
 }
 
-/// Every example and conformance program.
-fn programs() -> Vec<PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let mut out = Vec::new();
-    for dir in ["examples", "tests/conformance/cases"] {
-        let Ok(entries) = std::fs::read_dir(root.join(dir)) else {
-            continue;
-        };
-        for entry in entries.flatten() {
-            let path = entry.path();
-            if path.extension().is_some_and(|e| e == "mimic") {
-                out.push(path);
-            }
-        }
-    }
-    out.sort();
-    assert!(out.len() >= 40, "found {} programs", out.len());
-    out
-}
-
-/// What a program means: every timeline entry without its lines, every
-/// atomic action, and the tracks.
-fn meaning(path: &Path, text: &str) -> String {
-    let parse = mimic_syntax::parse(text);
-    let loader = FsLoader {
-        dir: path.parent().unwrap().to_path_buf(),
-    };
-    let analysis = analyze(text, &parse, &Config::default(), &loader);
-    let program = analysis.program.expect("a program");
-    let mut out = String::new();
-    for e in &program.timeline {
-        out.push_str(&format!(
-            "{:?} {:?} {} {} {}\n",
-            e.kind, e.parameter, e.start, e.end, e.depth
-        ));
-    }
-    for a in &program.actions {
-        out.push_str(&format!(
-            "{} {} {} {:?} {:?} {:?} {:?}\n",
-            a.parameter, a.start, a.end, a.shape, a.blend, a.curve, a.active
-        ));
-    }
-    let tracks =
-        mimic_tracks::compile(&program, &mimic_tracks::Options::default()).expect("tracks");
-    out.push_str(&format!("{:?}", tracks.tracks));
-    out
-}
-
-#[test]
-fn examples_keep_their_meaning_and_comments() {
-    for path in programs() {
-        let text = std::fs::read_to_string(&path).unwrap();
-        let formatted =
-            format_text(&text).unwrap_or_else(|| panic!("{} not formatted", path.display()));
-        assert_eq!(
-            format_text(&formatted).as_deref(),
-            Some(formatted.as_str()),
-            "{} not idempotent",
-            path.display()
-        );
-        let comments = |t: &str| {
-            mimic_syntax::lex(t)
-                .iter()
-                .filter(|(k, _)| {
-                    matches!(
-                        k,
-                        mimic_syntax::SyntaxKind::LINE_COMMENT
-                            | mimic_syntax::SyntaxKind::BLOCK_COMMENT
-                    )
-                })
-                .count()
-        };
-        assert_eq!(comments(&text), comments(&formatted), "{}", path.display());
-        assert_eq!(
-            meaning(&path, &text),
-            meaning(&path, &formatted),
-            "{}",
-            path.display()
-        );
-        let lf = formatted.replace("\r\n", "\n");
-        let crlf = lf.replace('\n', "\r\n");
-        assert_eq!(
-            format_text(&crlf).as_deref(),
-            Some(crlf.as_str()),
-            "{} CRLF",
-            path.display()
-        );
-        assert_eq!(
-            format_text(&lf).as_deref(),
-            Some(lf.as_str()),
-            "{} LF",
-            path.display()
-        );
-    }
-}
-
 #[test]
 fn table2_layout() {
     let text = include_str!("../../../examples/paper-table2.mimic");
@@ -257,22 +157,4 @@ fn table2_layout() {
         // the extracted paper text. Lines 1-45 carry the paper's own line numbers.
     "#]]
     .assert_eq(&format_text(text).unwrap());
-}
-
-#[test]
-fn edits_of_the_editor() {
-    use crate::fixture::{Fixture, apply_edits};
-    let f = Fixture::new("main {\njaw <in=1,value=1>;\n    $0jaw <in=2,value=1>;$0\n}\n");
-    let all = f.snap().format(f.file).unwrap().unwrap();
-    assert_eq!(apply_edits(&f.text, &all), format_text(&f.text).unwrap());
-    let part = f.snap().format_range(f.file, f.range()).unwrap().unwrap();
-    expect![[r#"
-        main {
-        jaw <in=1,value=1>;
-          jaw <in=2, value=1>;
-        }
-    "#]]
-    .assert_eq(&apply_edits(&f.text, &part));
-    let broken = Fixture::new("main { jaw <in=1 }");
-    assert_eq!(broken.snap().format(broken.file).unwrap(), None);
 }
