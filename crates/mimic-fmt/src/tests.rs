@@ -1,95 +1,9 @@
-//! Layout tests: small programs and their canonical layout, CRLF.
+//! Layout tests that fixtures cannot hold: syntax errors, CRLF, the
+//! paper's example (the layout fixtures are in `test_data/`).
 
-use expect_test::{Expect, expect};
+use expect_test::expect;
 
 use super::format_text;
-
-fn check(input: &str, expected: Expect) {
-    let formatted = format_text(input).expect("no syntax errors");
-    expected.assert_eq(&formatted);
-    assert_eq!(
-        format_text(&formatted).as_deref(),
-        Some(formatted.as_str()),
-        "idempotent"
-    );
-}
-
-#[test]
-fn canonical_layout() {
-    check(
-        "defxpr smile   \"smile.xpr\";\n\n\n\ndef blink{eyelid<in=0.1,out=0.1 ,value=1>;}\nmain<left=1,sin>{jaw<in=1,hold=2,value=0.5>;[brow<min=0,max=1,period=2>;\n\n\n   <left=2>{jaw(0 1;0 1;)}]}",
-        expect![[r#"
-            defxpr smile "smile.xpr";
-
-            def blink {
-              eyelid <in=0.1, out=0.1, value=1>;
-            }
-            main <left=1, sin> {
-              jaw <in=1, hold=2, value=0.5>;
-              [
-                brow <min=0, max=1, period=2>;
-
-                <left=2> {
-                  jaw ( 0 1; 0 1; )
-                }
-              ]
-            }
-        "#]],
-    );
-}
-
-#[test]
-fn comments_stay_in_place() {
-    check(
-        "// header\n\n/* block */ main { // after brace\n  jaw <in=1, // inside params\n value=1>; // trailing\n\n  // own line\n  jaw /* inline */ <in=1, value=1>;\n  // before closer\n}\n// end",
-        expect![[r#"
-            // header
-
-            /* block */
-            main { // after brace
-              jaw <in=1, // inside params
-                   value=1>; // trailing
-
-              // own line
-              jaw /* inline */ <in=1, value=1>;
-              // before closer
-            }
-            // end
-        "#]],
-    );
-}
-
-#[test]
-fn long_keyframes_are_aligned() {
-    check(
-        "main { jaw ( 0 1 2 3 4 5 6 7 8 9 10 11 12; 0.2 0.25 0.2 0.27 0.19 0.22 0.1 0.1 0.1 0.1 0.1 0.1 0.1; ) }",
-        expect![[r#"
-            main {
-              jaw ( 0   1    2   3    4    5    6   7   8   9   10  11  12;
-                    0.2 0.25 0.2 0.27 0.19 0.22 0.1 0.1 0.1 0.1 0.1 0.1 0.1; )
-            }
-        "#]],
-    );
-}
-
-#[test]
-fn long_parameter_lists_wrap() {
-    check(
-        "main { [ [ [ eyelid_right <left=15, min=0.100000001, max=0.200000002, period=5.0000001, duration=10.0000001, linear, overwrite>; ] ] ] }",
-        expect![[r#"
-            main {
-              [
-                [
-                  [
-                    eyelid_right <left=15, min=0.100000001, max=0.200000002, period=5.0000001,
-                                  duration=10.0000001, linear, overwrite>;
-                  ]
-                ]
-              ]
-            }
-        "#]],
-    );
-}
 
 #[test]
 fn syntax_errors_are_not_formatted() {
