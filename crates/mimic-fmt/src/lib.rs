@@ -14,8 +14,11 @@
 //!   or around `=`, a space after each comma, a space between the name and
 //!   `<`. A list that would pass column 100 wraps after a comma, aligned
 //!   after the `<`.
-//! - Keyframes: `jaw ( 0 1 2; 0 0.5 0; )` when the line fits in 80 columns,
-//!   else the times and the values on two lines, in aligned columns.
+//! - Keyframes: `jaw ( 0 1 2; 0 0.5 0; )` on one line when they were
+//!   written on one line and fit in 80 columns; else, as in the paper, the
+//!   times over the values on two rows, in aligned columns (the values
+//!   under the times, each column as wide as its widest number). A line
+//!   break anywhere between `(` and `)` asks for the two rows.
 //! - `def NAME {`, `defxpr NAME "file"` (a `;` after it is kept), `main <...> {`.
 //! - Comments stay where they are: on their own line (re-indented to the
 //!   level of what follows) or at the end of the line after the token they

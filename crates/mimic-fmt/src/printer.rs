@@ -309,6 +309,19 @@ impl Printer {
             })
     }
 
+    /// Whether a line break lies between the first and the last token of
+    /// `node`.
+    fn has_line_break(node: &SyntaxNode) -> bool {
+        let range = node.text_range();
+        node.descendants_with_tokens()
+            .filter_map(SyntaxElement::into_token)
+            .any(|t| {
+                t.kind() == WHITESPACE
+                    && range.contains_range(t.text_range())
+                    && t.text().contains('\n')
+            })
+    }
+
     /// `<name=value, ...>`.
     fn param_list(&mut self, list: &SyntaxNode, sep: Sep) {
         let params: Vec<Vec<SyntaxToken>> = list
@@ -376,7 +389,10 @@ impl Printer {
         let (tn, vn) = (numbers(&times), numbers(&values));
         let one_line: usize = 2 + tn.iter().chain(&vn).map(|n| n.len() + 1).sum::<usize>() + 3;
         let start_col = self.col_after(sep);
-        let aligned = !Self::has_comments(keys) && start_col + one_line > KEYFRAME_WIDTH;
+        // Two rows when one line would be too long, or when the times and
+        // the values were written on two rows (the paper's layout).
+        let aligned = !Self::has_comments(keys)
+            && (start_col + one_line > KEYFRAME_WIDTH || Self::has_line_break(keys));
         self.token(open, sep);
         self.cont.push(self.col + 1);
         let widths: Vec<usize> = (0..tn.len().max(vn.len()))

@@ -34,9 +34,11 @@ fn table2_layout() {
             eyelid_right <min=0.325, max=0.375, period=5, sin>;
             {
               jaw <in=5, hold=15, exp, out=10, value=0.1, connect>;
-              jaw ( 0 1 2 3 4 5; 0.2 0.25 0.2 0.27 0.19 0.22; )
+              jaw ( 0   1    2   3    4    5;
+                    0.2 0.25 0.2 0.27 0.19 0.22; )
               [
-                eyelid_right ( 0 37; 0.1 0.2; )
+                eyelid_right ( 0   37;
+                               0.1 0.2; )
                 jaw <left=15, min=0.1, max=0.2, period=5, duration=10, linear>;
                 jaw <left=10, in=5, hold=10, sin, out=5, value=0.2>;
               ]
@@ -52,18 +54,21 @@ fn table2_layout() {
           ]
           [
             eyelid_right <min=0.345, max=0.365, freq=0.4, sin>;
-            jaw ( 0 5 20; 0.1 0.15 0.05; )
+            jaw ( 0   5    20;
+                  0.1 0.15 0.05; )
           ]
           [
             eyelid_right <min=0.315, max=0.385, period=3, sin>;
             {
               jaw <in=5, hold=15, sin, out=10, value=0.1>;
-              jaw ( 0 1 2 3 4 5; 0.2 0.25 0.2 0.27 0.19 0.22; )
+              jaw ( 0   1    2   3    4    5;
+                    0.2 0.25 0.2 0.27 0.19 0.22; )
               jaw <left=10, in=5, hold=5, linear, out=5, value=0.2>;
               jaw <in=5, hold=10, exp, out=10, value=0.1, connect>;
               jaw <in=10, hold=10, sin, out=5, value=0.3>;
             }
-            eyelid_right <left=10> ( 0 20 40 70 90; 0 0.1 0.05 0.15 0.0; )
+            eyelid_right <left=10> ( 0 20  40   70   90;
+                                     0 0.1 0.05 0.15 0.0; )
           ]
         }
 
