@@ -21,8 +21,9 @@
 //!   break anywhere between `(` and `)` asks for the two rows.
 //! - `def NAME {`, `defxpr NAME "file"` (a `;` after it is kept), `main <...> {`.
 //! - Comments stay where they are: on their own line (re-indented to the
-//!   level of what follows) or at the end of the line after the token they
-//!   follow. A break forced inside an action by a comment continues the
+//!   level of what follows), at the end of the line after the token they
+//!   follow, or, for a block comment that starts a line, before the
+//!   definition or action that follows it on that line (`/* ... */ blink;`). A break forced inside an action by a comment continues the
 //!   action on the next line, aligned after `<` or `(`, or indented.
 //! - The file ends with one line break; CRLF files keep CRLF.
 //!

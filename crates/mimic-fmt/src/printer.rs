@@ -26,6 +26,16 @@ enum Sep {
     Item,
 }
 
+/// What the comments printed before a token ask of it.
+struct Before {
+    /// A line break (after a line comment, or a comment followed by one).
+    must_break: bool,
+    /// A space (after a block comment on the token's line).
+    must_space: bool,
+    /// The comments start their line and the token follows on it.
+    leads_line: bool,
+}
+
 /// A token of the input with the line breaks before it.
 struct Tok {
     kind: SyntaxKind,
@@ -140,10 +150,13 @@ impl Printer {
     }
 
     /// Prints the comments before token `end`; returns whether a line
-    /// break must follow and whether a space must.
-    fn comments_until(&mut self, end: usize, comment_indent: usize) -> (bool, bool) {
+    /// break must follow, whether a space must, and whether the comments
+    /// stand at the start of their line with the token following them on
+    /// it (`/* ... */ blink;`).
+    fn comments_until(&mut self, end: usize, comment_indent: usize) -> Before {
         let mut must_break = false;
         let mut must_space = false;
+        let mut own_line = false;
         while self.cursor < end {
             let i = self.cursor;
             self.cursor += 1;
@@ -159,6 +172,7 @@ impl Printer {
                     }
                 }
                 self.spaces(comment_indent * 2);
+                own_line = true;
             } else {
                 self.write(" ");
             }
@@ -168,7 +182,11 @@ impl Printer {
             must_break = kind == LINE_COMMENT || next_breaks > 0;
             must_space = !must_break;
         }
-        (must_break, must_space)
+        Before {
+            must_break,
+            must_space,
+            leads_line: own_line && must_space,
+        }
     }
 
     /// Prints a significant token with its separator and the comments
@@ -181,9 +199,15 @@ impl Printer {
         let Some(&i) = self.index.get(&u32::from(token.text_range().start())) else {
             return;
         };
-        let (must_break, must_space) = self.comments_until(i, comment_indent);
+        let Before {
+            must_break,
+            must_space,
+            leads_line,
+        } = self.comments_until(i, comment_indent);
         let sep = match sep {
             _ if self.out.is_empty() => Sep::None,
+            // A block comment that starts the line of an item stays before it.
+            Sep::Item if leads_line => Sep::Space,
             Sep::None | Sep::Space | Sep::Pad(_) if must_break => Sep::Cont,
             Sep::None if must_space => Sep::Space,
             other => other,
