@@ -5,14 +5,14 @@
 //! # Canonical layout
 //! - Only whitespace changes: every token, comments included, stays as
 //!   written and in its order (checked before any output is given).
-//! - One definition, `main` or action a line; 2 spaces of indentation per
-//!   group level; `{`/`[` end their line, `}`/`]` stand on their own line.
+//! - One definition, `main` or action a line; one indentation per group
+//!   level (2 spaces unless [`FormatOptions`] say otherwise); `{`/`[` end their line, `}`/`]` stand on their own line.
 //! - Blank lines between items (definitions, actions, comments on their own
 //!   line) are kept, collapsed to one; none after an opening bracket or
 //!   before a closing one.
 //! - Parameters: `jaw <in=1, hold=2, value=0.5>;` — no spaces inside `< >`
 //!   or around `=`, a space after each comma, a space between the name and
-//!   `<`. A list that would pass column 100 wraps after a comma, aligned
+//!   `<`. A list that would pass column 100 (`max_width`) wraps after a comma, aligned
 //!   after the `<`.
 //! - Keyframes: `jaw ( 0 1 2; 0 0.5 0; )` on one line when they were
 //!   written on one line and fit in 80 columns; else, as in the paper, the
@@ -31,16 +31,25 @@
 
 use mimic_syntax::SyntaxKind::{self, WHITESPACE};
 
+mod options;
 mod printer;
 
-/// Formats a program; `None` when it has syntax errors.
+pub use options::{FormatOptions, FormatSettings};
+
+/// Formats a program with the default options; `None` when it has syntax
+/// errors.
 pub fn format_text(text: &str) -> Option<String> {
+    format_with(text, &FormatOptions::DEFAULT)
+}
+
+/// Formats a program with `options`; `None` when it has syntax errors.
+pub fn format_with(text: &str, options: &FormatOptions) -> Option<String> {
     let parse = mimic_syntax::parse(text);
     if !parse.errors().is_empty() {
         return None;
     }
     let root = parse.syntax_node();
-    let out = printer::Printer::new(text, &root).print(&root);
+    let out = printer::Printer::new(text, &root, options).print(&root);
     // Never change meaning: the same tokens, and still no syntax errors.
     let same_tokens = significant(text).eq(significant(&out));
     (same_tokens && mimic_syntax::parse(&out).errors().is_empty()).then_some(out)

@@ -4,9 +4,9 @@
 use mimic_syntax::SyntaxKind::{self, *};
 use mimic_syntax::{SyntaxElement, SyntaxNode, SyntaxToken};
 
-/// Parameter lists wrap past this column.
-const PARAM_WIDTH: usize = 100;
-/// Keyframes stay on one line up to this column.
+use crate::FormatOptions;
+
+/// Keyframes stay on one line up to this column (or `max_width`).
 const KEYFRAME_WIDTH: usize = 80;
 
 /// How a token is separated from what precedes it.
@@ -57,10 +57,17 @@ pub(crate) struct Printer {
     /// Continuation columns of the enclosing `<` and `(`.
     cont: Vec<usize>,
     blank_allowed: bool,
+    /// Columns per indentation level.
+    unit: usize,
+    use_tabs: bool,
+    /// Parameter lists wrap before this column.
+    param_width: usize,
+    /// Keyframes go on two rows past this column.
+    keyframe_width: usize,
 }
 
 impl Printer {
-    pub(crate) fn new(text: &str, root: &SyntaxNode) -> Printer {
+    pub(crate) fn new(text: &str, root: &SyntaxNode, options: &FormatOptions) -> Printer {
         let crlf = text
             .find('\n')
             .is_some_and(|i| i > 0 && text.as_bytes()[i - 1] == b'\r');
@@ -95,6 +102,10 @@ impl Printer {
             col: 0,
             cont: Vec::new(),
             blank_allowed: false,
+            unit: usize::from(options.indent_width),
+            use_tabs: options.use_tabs,
+            param_width: usize::from(options.max_width),
+            keyframe_width: KEYFRAME_WIDTH.min(usize::from(options.max_width)),
         }
     }
 
@@ -120,7 +131,7 @@ impl Printer {
 
     fn line_break(&mut self) {
         // No trailing spaces.
-        while self.out.ends_with(' ') {
+        while self.out.ends_with([' ', '\t']) {
             self.out.pop();
         }
         self.out.push_str(self.newline);
@@ -134,14 +145,43 @@ impl Printer {
         self.col += n;
     }
 
+    /// Starts a line (after a line break) at indentation `level` and `extra`
+    /// columns of alignment, always spaces.
+    fn indent_line(&mut self, level: usize, extra: usize) {
+        if self.use_tabs {
+            for _ in 0..level {
+                self.out.push('\t');
+            }
+            self.col += level * self.unit;
+        } else {
+            self.spaces(level * self.unit);
+        }
+        self.spaces(extra);
+    }
+
+    /// Starts a continuation line at column `col` (when given and not left
+    /// of the indentation), else two levels deeper than the block.
+    fn continue_line(&mut self, col: Option<usize>) {
+        match col {
+            Some(col) if col >= self.indent * self.unit => {
+                self.indent_line(self.indent, col - self.indent * self.unit);
+            }
+            _ => self.indent_line(self.indent + 2, 0),
+        }
+    }
+
     /// The column a token separated by `sep` would start at.
     fn col_after(&self, sep: Sep) -> usize {
         match sep {
             Sep::None => self.col,
             Sep::Space => self.col + 1,
             Sep::Pad(n) => self.col + n,
-            Sep::Cont => self.cont.last().copied().unwrap_or(self.indent * 2 + 4),
-            Sep::Line | Sep::Item => self.indent * 2,
+            Sep::Cont => self
+                .cont
+                .last()
+                .copied()
+                .unwrap_or((self.indent + 2) * self.unit),
+            Sep::Line | Sep::Item => self.indent * self.unit,
         }
     }
 
@@ -171,7 +211,7 @@ impl Printer {
                         self.line_break();
                     }
                 }
-                self.spaces(comment_indent * 2);
+                self.indent_line(comment_indent, 0);
                 own_line = true;
             } else {
                 self.write(" ");
@@ -219,8 +259,7 @@ impl Printer {
             Sep::Pad(n) => self.spaces(n),
             Sep::Cont => {
                 self.line_break();
-                let col = self.cont.last().copied().unwrap_or(self.indent * 2 + 4);
-                self.spaces(col);
+                self.continue_line(self.cont.last().copied());
             }
             Sep::Line | Sep::Item => {
                 if !self.at_line_start() {
@@ -229,7 +268,7 @@ impl Printer {
                 if sep == Sep::Item && breaks > 1 && self.blank_allowed {
                     self.line_break();
                 }
-                self.spaces(self.indent * 2);
+                self.indent_line(self.indent, 0);
             }
         }
         let text = std::mem::take(&mut self.toks[i].text);
@@ -359,7 +398,8 @@ impl Printer {
             + params.iter().map(|p| text_len(p)).sum::<usize>()
             + params.len().saturating_sub(1) * 2;
         let start_col = self.col_after(sep);
-        let wrap = !Self::has_comments(list) && start_col + flat > PARAM_WIDTH && params.len() > 1;
+        let wrap =
+            !Self::has_comments(list) && start_col + flat > self.param_width && params.len() > 1;
         let mut after_comma = false;
         for element in list.children_with_tokens() {
             match element {
@@ -377,7 +417,7 @@ impl Printer {
                     let tokens = Self::tokens(&p);
                     let len = text_len(&tokens) + 1;
                     let mut first = if after_comma { Sep::Space } else { Sep::None };
-                    if wrap && after_comma && self.col + 1 + len > PARAM_WIDTH {
+                    if wrap && after_comma && self.col + 1 + len > self.param_width {
                         first = Sep::Cont;
                     }
                     for (k, t) in tokens.iter().enumerate() {
@@ -416,7 +456,7 @@ impl Printer {
         // Two rows when one line would be too long, or when the times and
         // the values were written on two rows (the paper's layout).
         let aligned = !Self::has_comments(keys)
-            && (start_col + one_line > KEYFRAME_WIDTH || Self::has_line_break(keys));
+            && (start_col + one_line > self.keyframe_width || Self::has_line_break(keys));
         self.token(open, sep);
         self.cont.push(self.col + 1);
         let widths: Vec<usize> = (0..tn.len().max(vn.len()))
