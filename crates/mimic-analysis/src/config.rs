@@ -3,7 +3,8 @@
 //! A profile lists the valid animation parameters with optional `min`,
 //! `max` and `rest`. Four are built in; `mimic.toml`, found by walking up
 //! from the program's folder, may choose one, add or override parameters and
-//! set `rate`, `tolerance` and constants. Command-line flags override it.
+//! set `rate`, `tolerance`, constants and the formatter's options
+//! (`[format]`). Command-line flags override it.
 //! The walk up and every read follow spec §4 "What may be read": see
 //! [`Config::discover`].
 
@@ -15,6 +16,7 @@ use serde::Deserialize;
 
 use crate::diagnostic::Code;
 use crate::files::{FsProfiles, LoadError, NoProfileFiles, ProfileLoader, ReadPolicy};
+use crate::format_table::FormatTable;
 use crate::overrides::{OverrideError, Overrides};
 use crate::resolved::{Name, ParameterInfo};
 
@@ -71,6 +73,8 @@ struct ProjectFile {
     constants: BTreeMap<String, f64>,
     #[serde(default)]
     export: ExportSection,
+    #[serde(default)]
+    format: FormatTable,
 }
 
 /// `[export]`: the tables that map parameters to the names an exporter
@@ -240,6 +244,8 @@ pub struct Config {
     pub source: Option<PathBuf>,
     /// `[export.arkit]`: parameters mapped to ARKit names, when given.
     pub export_arkit: Option<ExportTable>,
+    /// `[format]`: the formatter's options for the project.
+    pub format: mimic_fmt::FormatSettings,
 }
 
 /// A decimal as binary64 writes it shortest, which is the decimal written in
@@ -348,6 +354,10 @@ impl Config {
         })?;
         let mut config = Config {
             source: path.map(Path::to_path_buf),
+            format: file
+                .format
+                .settings()
+                .map_err(|(message, range)| error(message, Some(range)))?,
             ..Config::default()
         };
         if let Some(name) = &file.profile {

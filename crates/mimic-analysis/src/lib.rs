@@ -21,6 +21,7 @@ pub mod config;
 pub mod connect;
 pub mod diagnostic;
 pub mod files;
+mod format_table;
 pub mod item;
 pub mod layout;
 pub mod lines;

@@ -60,7 +60,11 @@ fn lower_layers_never_depend_on_higher_ones() {
         ("mimic-syntax", &["mimic-files"]),
         // The formatter works on the syntax tree alone.
         ("mimic-fmt", &["mimic-syntax"]),
-        ("mimic-analysis", &["mimic-syntax", "mimic-files"]),
+        // The formatter's options are part of the configuration.
+        (
+            "mimic-analysis",
+            &["mimic-syntax", "mimic-files", "mimic-fmt"],
+        ),
         (
             "mimic-tracks",
             &["mimic-syntax", "mimic-analysis", "mimic-files"],
