@@ -44,8 +44,8 @@ fn every_feature(snapshot: &Snapshot, file: FileId, text: &str) {
             check_range(text, edit.range, "format edit");
         }
     };
-    edits(snapshot.format(file).expect(&ok("format")));
-    edits(snapshot.format_range(file, (len / 3, len / 2)).expect(&ok("format range")));
+    edits(snapshot.format(file, &Default::default()).expect(&ok("format")));
+    edits(snapshot.format_range(file, (len / 3, len / 2), &Default::default()).expect(&ok("format range")));
     let _ = snapshot.code_actions(file, (0, len)).expect(&ok("code actions"));
     let _ = snapshot.compile(file, Format::Json).expect(&ok("compile"));
     let _ = snapshot.timeline(file, false).expect(&ok("timeline"));

@@ -105,7 +105,7 @@ fn flag_error(error: OverrideError) -> Exit {
 }
 
 /// The folder of the program at `path` (`.` for a bare name).
-fn program_folder(path: &Path) -> PathBuf {
+pub(crate) fn program_folder(path: &Path) -> PathBuf {
     match path.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir.to_path_buf(),
         _ => PathBuf::from("."),
@@ -173,7 +173,7 @@ pub fn load(path: &Path, args: &CompileArgs) -> Result<Loaded, Exit> {
 
 /// Prints a problem in `mimic.toml` (or a profile it names), with a snippet
 /// when it has a range.
-fn report_config_error(error: &ConfigError, max_bytes: u64) {
+pub(crate) fn report_config_error(error: &ConfigError, max_bytes: u64) {
     let (Some(path), Some((start, end))) = (&error.path, error.range) else {
         render::emit_coded_error(error.code, &error.to_string());
         return;

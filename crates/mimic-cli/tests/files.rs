@@ -479,3 +479,41 @@ fn compile_to_a_fifo_writes_to_it() {
 }
 
 use std::os::unix::fs::FileTypeExt;
+
+#[test]
+fn fmt_follows_the_format_table_of_mimic_toml() {
+    let project = Project::new();
+    project.write("mimic.toml", "[format]\nuse_tabs = true\n");
+    let path = project.write("scenes/face.mimic", "main{[jaw<in=1,value=1>;]}\n");
+    let run = project.mimic(&["fmt", "scenes/face.mimic"]);
+    assert_eq!(run.code, Some(0), "{run:?}");
+    assert_eq!(
+        std::fs::read_to_string(&path).expect("read"),
+        "main {\n\t[\n\t\tjaw <in=1, value=1>;\n\t]\n}\n"
+    );
+    // Formatted with the table's options, the file passes the check.
+    assert_eq!(
+        project.mimic(&["fmt", "--check", "scenes/face.mimic"]).code,
+        Some(0)
+    );
+}
+
+#[test]
+fn fmt_reports_a_bad_format_table_at_the_value_and_formats_nothing() {
+    let project = Project::new();
+    project.write("mimic.toml", "[format]\nindent_width = 0\n");
+    let path = project.write("face.mimic", "main{jaw<in=1,value=1>;}\n");
+    let run = project.mimic(&["fmt", "face.mimic"]);
+    assert_eq!(run.code, Some(1), "{run:?}");
+    assert!(
+        run.stderr
+            .contains("[format] `indent_width` must be a whole number from 1 to 16, not 0"),
+        "{}",
+        run.stderr
+    );
+    assert!(run.stderr.contains("mimic.toml:2:16"), "{}", run.stderr);
+    assert_eq!(
+        std::fs::read_to_string(&path).expect("read"),
+        "main{jaw<in=1,value=1>;}\n"
+    );
+}

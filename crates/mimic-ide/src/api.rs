@@ -2,6 +2,7 @@
 
 use std::sync::Arc;
 
+use mimic_fmt::FormatSettings;
 use mimic_tracks::output::Format;
 
 use crate::db::{self, text_of};
@@ -185,11 +186,16 @@ impl Snapshot {
     }
 
     /// The edits that format the file; `None` when it has syntax errors.
-    pub fn format(&self, file: FileId) -> Cancellable<Option<Vec<TextEdit>>> {
+    /// `editor` holds the editor's options, below the project's `[format]`.
+    pub fn format(
+        &self,
+        file: FileId,
+        editor: &FormatSettings,
+    ) -> Cancellable<Option<Vec<TextEdit>>> {
         self.with(
             file,
             || None,
-            |db, f| crate::format::format_file(db, f, None),
+            |db, f| crate::format::format_file(db, f, None, editor),
         )
     }
 
@@ -198,13 +204,14 @@ impl Snapshot {
         &self,
         file: FileId,
         range: (u32, u32),
+        editor: &FormatSettings,
     ) -> Cancellable<Option<Vec<TextEdit>>> {
         self.with(
             file,
             || None,
             |db, f| {
                 let range = clamp_range(&text_of(db, f), range);
-                crate::format::format_file(db, f, Some(range))
+                crate::format::format_file(db, f, Some(range), editor)
             },
         )
     }

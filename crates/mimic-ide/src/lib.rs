@@ -63,6 +63,7 @@ mod fixture;
 pub use host::{AnalysisHost, Cancellable, Cancelled, Snapshot};
 pub use line_index::{LineIndex, PositionEncoding};
 pub use mimic_analysis::{Decimal, Fix, Overrides, ParamFill};
+pub use mimic_fmt::{FormatOptions, FormatSettings};
 pub use mimic_syntax::Code;
 pub use output::ExportFormat;
 pub use program_view::ProgramView;

@@ -58,7 +58,7 @@ fn exercise(snap: &Snapshot, file: FileId, text: &str, offsets: &[u32]) {
     for f in snap.folding_ranges(file).unwrap() {
         assert!(ok(f.range));
     }
-    if let Some(edits) = snap.format(file).unwrap() {
+    if let Some(edits) = snap.format(file, &Default::default()).unwrap() {
         for e in &edits {
             assert!(ok(e.range));
         }
@@ -87,7 +87,8 @@ fn exercise(snap: &Snapshot, file: FileId, text: &str, offsets: &[u32]) {
         }
         snap.rename(file, offset, "renamed").unwrap().ok();
         snap.inlay_hints(file, (offset, other)).unwrap();
-        snap.format_range(file, (offset, other)).unwrap();
+        snap.format_range(file, (offset, other), &Default::default())
+            .unwrap();
         for a in snap
             .code_actions(file, (offset.min(other), offset.max(other)))
             .unwrap()

@@ -513,8 +513,9 @@ impl LanguageServer for Server {
     }
 
     async fn formatting(&self, params: DocumentFormattingParams) -> Result<Option<Vec<TextEdit>>> {
-        let r = self.query("formatting", &params.text_document.uri, |cx| {
-            let edits = cx.snap.format(cx.file)?;
+        let editor = editor_format(&params.options);
+        let r = self.query("formatting", &params.text_document.uri, move |cx| {
+            let edits = cx.snap.format(cx.file, &editor)?;
             Ok(edits.map(|es| {
                 es.iter()
                     .map(|e| convert::text_edit(&cx.rope, e, cx.enc))
@@ -529,10 +530,10 @@ impl LanguageServer for Server {
         params: DocumentRangeFormattingParams,
     ) -> Result<Option<Vec<TextEdit>>> {
         let range = params.range;
+        let editor = editor_format(&params.options);
         let r = self.query("rangeFormatting", &params.text_document.uri, move |cx| {
-            let edits = cx
-                .snap
-                .format_range(cx.file, convert::offset_range(&cx.rope, range, cx.enc))?;
+            let range = convert::offset_range(&cx.rope, range, cx.enc);
+            let edits = cx.snap.format_range(cx.file, range, &editor)?;
             Ok(edits.map(|es| {
                 es.iter()
                     .map(|e| convert::text_edit(&cx.rope, e, cx.enc))
@@ -581,4 +582,10 @@ impl LanguageServer for Server {
         }
         commands::execute(&self.client, &self.shared, params).await
     }
+}
+
+/// The editor's formatting options (below the project's `[format]`; the
+/// trimming and final-newline flags are what the layout does anyway).
+fn editor_format(options: &FormattingOptions) -> mimic_ide::FormatSettings {
+    mimic_ide::FormatSettings::from_editor(options.tab_size, options.insert_spaces)
 }

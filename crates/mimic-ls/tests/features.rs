@@ -270,3 +270,53 @@ fn compile_exports_live_link_and_gltf() {
     assert!(bytes.starts_with(b"glTF"), "a binary .glb");
     assert!(c.shutdown().success());
 }
+
+/// The edits that format the document at `uri` with the editor's options.
+fn format_edits(c: &mut Client, uri: &str, tab_size: u32, insert_spaces: bool) -> Value {
+    c.call(
+        "textDocument/formatting",
+        json!({
+            "textDocument": { "uri": uri },
+            "options": { "tabSize": tab_size, "insertSpaces": insert_spaces },
+        }),
+    )
+}
+
+#[test]
+fn formatting_follows_the_editor_below_the_format_table() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut c = start(false);
+    let uri = open_text(
+        &mut c,
+        dir.path(),
+        "fmt.mimic",
+        "main {\njaw <in=1, value=1>;\n}\n",
+    );
+    // Only the indentation of line 2 changes (the edit replaces the line
+    // break and the indentation after it), as the editor asks.
+    let indent = |edits: &Value| -> Vec<String> {
+        let list = edits.as_array().cloned().unwrap_or_default();
+        list.iter()
+            .map(|e| e["newText"].as_str().unwrap_or("?").to_string())
+            .collect()
+    };
+    assert_eq!(indent(&format_edits(&mut c, &uri, 4, true)), ["\n    "]);
+    assert_eq!(indent(&format_edits(&mut c, &uri, 2, false)), ["\n\t"]);
+    assert!(c.shutdown().success());
+
+    // A project's [format] wins over the editor.
+    std::fs::write(
+        dir.path().join("mimic.toml"),
+        "[format]\nindent_width = 3\n",
+    )
+    .expect("write");
+    let mut c = start(false);
+    let uri = open_text(
+        &mut c,
+        dir.path(),
+        "fmt.mimic",
+        "main {\njaw <in=1, value=1>;\n}\n",
+    );
+    assert_eq!(indent(&format_edits(&mut c, &uri, 8, true)), ["\n   "]);
+    assert!(c.shutdown().success());
+}

@@ -1,12 +1,19 @@
-//! `mimic fmt FILE... [--check]`: rewrite programs in the canonical layout.
+//! `mimic fmt FILE... [--check]`: rewrite programs in the canonical layout,
+//! with the options of the `[format]` table of each file's `mimic.toml`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+use mimic_analysis::Overrides;
+use mimic_analysis::config::{Config, DiscoverError};
+use mimic_fmt::FormatOptions;
 
 use crate::Exit;
+use crate::driver::{program_folder, report_config_error};
 use crate::render::{self, Diagnostic};
 use crate::source::read_source;
 
-/// Format MIMIC files in place (comments kept, meaning unchanged).
+/// Format MIMIC files in place (comments kept, meaning unchanged), with the
+/// options of the `[format]` table of mimic.toml.
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The files to format.
@@ -26,7 +33,24 @@ pub fn run(args: &Args) -> Exit {
     exit
 }
 
-fn format_file(path: &std::path::Path, check: bool) -> Exit {
+/// The options of the program at `path`: the `[format]` table of its
+/// project file (found as `mimic check` finds it), else the defaults. An
+/// invalid project file is reported and formats nothing.
+fn options_for(path: &Path) -> Result<FormatOptions, Exit> {
+    match Config::discover(&program_folder(path), &Overrides::default(), None) {
+        Ok(project) => Ok(project.config.format.resolve()),
+        Err(DiscoverError::Project(error)) => {
+            report_config_error(&error, mimic_files::DEFAULT_MAX_FILE_BYTES);
+            Err(Exit::Errors)
+        }
+        Err(error @ DiscoverError::Setting(_)) => {
+            render::emit_plain_error(&error.to_string());
+            Err(Exit::Failure)
+        }
+    }
+}
+
+fn format_file(path: &Path, check: bool) -> Exit {
     let source = match read_source(path) {
         Ok(source) => source,
         Err(message) => {
@@ -34,7 +58,11 @@ fn format_file(path: &std::path::Path, check: bool) -> Exit {
             return Exit::Failure;
         }
     };
-    let Some(formatted) = mimic_fmt::format_text(&source) else {
+    let options = match options_for(path) {
+        Ok(options) => options,
+        Err(exit) => return exit,
+    };
+    let Some(formatted) = mimic_fmt::format_with(&source, &options) else {
         let parse = mimic_syntax::parse(&source);
         let diagnostics: Vec<Diagnostic> = parse.errors().iter().map(Diagnostic::from).collect();
         let name = path.display().to_string();
