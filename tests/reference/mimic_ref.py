@@ -6,7 +6,8 @@
 
 Valid programs without a profile only: every name that is not a definition
 is a parameter, rest 0, no clamping.  Written straight from the spec
-(/work/shared/spec/mimic-language.md); see NOTES.md for the subtle points.
+(docs/spec/mimic-language.md in the repository); see NOTES.md for the subtle
+points.
 """
 import argparse
 import json
