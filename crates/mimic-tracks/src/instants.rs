@@ -98,26 +98,9 @@ impl Instants {
         duration: Time,
         rate: Ratio,
     ) -> Instants {
-        let mut points = vec![Time::ZERO, duration];
+        let (points, waves) = breaks_and_wave_progressions(actions, duration);
         let mut progressions = vec![Progression::new(Time::ZERO, rate, 1, Time::ZERO, duration)];
-        for action in actions {
-            breakpoints(action, &mut points);
-            if let Curve::Oscillation { frequency, .. } = &action.curve {
-                let to = action.end.min(duration);
-                if action.start < to {
-                    progressions.push(Progression::new(
-                        action.start,
-                        *frequency,
-                        2,
-                        Time::ZERO,
-                        to,
-                    ));
-                }
-            }
-        }
-        points.retain(|t| Time::ZERO <= *t && *t <= duration);
-        points.sort_unstable();
-        points.dedup();
+        progressions.extend(waves);
         let mut instants = Instants {
             points,
             cursor: 0,
@@ -297,10 +280,14 @@ pub enum InstantKind {
     Break,
 }
 
-/// The discrete breakpoints and the oscillation half periods in `[0, T]`
-/// of the track of `actions` (all on one parameter), each list sorted and
-/// distinct.
-pub fn breaks_and_waves(actions: &[&AtomicAction], duration: Time) -> (Vec<Time>, Vec<Time>) {
+/// The one set-up of the instants of a track, shared by the lazy
+/// [`Instants`] and the listed [`breaks_and_waves`]: the discrete
+/// breakpoints in `[0, T]` of `actions` (all on one parameter), sorted and
+/// distinct, and the half periods of each oscillation within it, lazily.
+fn breaks_and_wave_progressions<'a>(
+    actions: impl IntoIterator<Item = &'a AtomicAction>,
+    duration: Time,
+) -> (Vec<Time>, Vec<Progression>) {
     let mut points = vec![Time::ZERO, duration];
     let mut waves = Vec::new();
     for action in actions {
@@ -308,16 +295,33 @@ pub fn breaks_and_waves(actions: &[&AtomicAction], duration: Time) -> (Vec<Time>
         if let Curve::Oscillation { frequency, .. } = &action.curve {
             let to = action.end.min(duration);
             if action.start < to {
-                let mut progression = Progression::new(action.start, *frequency, 2, Time::ZERO, to);
-                while let Some(t) = progression.pop() {
-                    waves.push(t);
-                }
+                waves.push(Progression::new(
+                    action.start,
+                    *frequency,
+                    2,
+                    Time::ZERO,
+                    to,
+                ));
             }
         }
     }
     points.retain(|t| Time::ZERO <= *t && *t <= duration);
     points.sort_unstable();
     points.dedup();
+    (points, waves)
+}
+
+/// The discrete breakpoints and the oscillation half periods in `[0, T]`
+/// of the track of `actions` (all on one parameter), each list sorted and
+/// distinct.
+pub fn breaks_and_waves(actions: &[&AtomicAction], duration: Time) -> (Vec<Time>, Vec<Time>) {
+    let (points, progressions) = breaks_and_wave_progressions(actions.iter().copied(), duration);
+    let mut waves = Vec::new();
+    for mut progression in progressions {
+        while let Some(t) = progression.pop() {
+            waves.push(t);
+        }
+    }
     waves.sort_unstable();
     waves.dedup();
     (points, waves)
