@@ -97,9 +97,7 @@ pub fn run_stdio() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let mut shared = world::Shared::default();
-    shared.panic_on = std::env::var("MIMIC_LS_TEST_PANIC").ok();
-    let shared = Arc::new(shared);
+    let shared = Arc::new(world::Shared::new());
     let for_service = shared.clone();
     runtime.block_on(async move {
         let watch = for_service.clone();

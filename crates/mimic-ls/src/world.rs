@@ -222,6 +222,24 @@ pub async fn blocking<T: Send + 'static>(
     }
 }
 
+/// What a query of request `what` runs first: the test hook that panics
+/// on purpose when `MIMIC_LS_TEST_PANIC` names the request.
+#[cfg(feature = "test-hooks")]
+fn test_hook(shared: &Shared, what: &str) -> impl FnOnce() + Send + 'static {
+    let panic = shared.panic_on.as_deref() == Some(what);
+    move || {
+        if panic {
+            panic!("MIMIC_LS_TEST_PANIC");
+        }
+    }
+}
+
+/// Nothing outside test builds.
+#[cfg(not(feature = "test-hooks"))]
+fn test_hook(_: &Shared, _: &str) -> impl FnOnce() + Send + 'static {
+    || {}
+}
+
 /// The state shared by the handlers.
 #[derive(Default)]
 pub struct Shared {
@@ -233,13 +251,25 @@ pub struct Shared {
     /// Signalled when `exit` arrives.
     pub exited: tokio::sync::Notify,
     /// A request method whose queries panic on purpose (the environment
-    /// variable `MIMIC_LS_TEST_PANIC`, for testing the panic handling).
+    /// variable `MIMIC_LS_TEST_PANIC`, for testing the panic handling; only
+    /// in test builds).
+    #[cfg(feature = "test-hooks")]
     pub panic_on: Option<String>,
     /// The open live previews.
     pub preview: crate::preview::Previews,
 }
 
 impl Shared {
+    /// The state of a starting server (in test builds with the test hooks
+    /// the environment asks for).
+    pub fn new() -> Shared {
+        Shared {
+            #[cfg(feature = "test-hooks")]
+            panic_on: std::env::var("MIMIC_LS_TEST_PANIC").ok(),
+            ..Shared::default()
+        }
+    }
+
     /// Locks the world (a panic elsewhere does not poison it for good).
     pub fn lock(&self) -> MutexGuard<'_, World> {
         self.world.lock().unwrap_or_else(|e| e.into_inner())
@@ -275,11 +305,9 @@ impl Shared {
             )
         };
         let uri = uri.clone();
-        let panic = self.panic_on.as_deref() == Some(what);
+        let hook = test_hook(self, what);
         blocking(move || {
-            if panic {
-                panic!("MIMIC_LS_TEST_PANIC");
-            }
+            hook();
             let texts = Texts::new(&snap, open);
             let mut cx = Ctx {
                 snap: &snap,
