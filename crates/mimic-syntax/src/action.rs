@@ -110,7 +110,7 @@ fn ends_keyframes(p: &Parser<'_>) -> bool {
 }
 
 /// `keyframes = "(" { NUMBER } ";" { NUMBER } ";" ")"`; at `(`.
-fn keyframes(p: &mut Parser<'_>) {
+pub(crate) fn keyframes(p: &mut Parser<'_>) {
     p.start(KEYFRAMES);
     p.bump();
     match section(p, KEY_TIMES) {

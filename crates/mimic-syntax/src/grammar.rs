@@ -214,7 +214,7 @@ fn definition_name(p: &mut Parser<'_>, keyword: &str) {
 }
 
 /// `def IDENT group`
-fn macro_def(p: &mut Parser<'_>, after_main: bool) {
+pub(crate) fn macro_def(p: &mut Parser<'_>, after_main: bool) {
     p.start(MACRO_DEF);
     let keyword = p.current_range();
     p.bump();
@@ -249,7 +249,7 @@ fn macro_def(p: &mut Parser<'_>, after_main: bool) {
 }
 
 /// `defxpr IDENT STRING [ ";" ]`, with recovery for a bare file name.
-fn xpr_def(p: &mut Parser<'_>, after_main: bool) {
+pub(crate) fn xpr_def(p: &mut Parser<'_>, after_main: bool) {
     p.start(XPR_DEF);
     let keyword = p.current_range();
     p.bump();
@@ -319,7 +319,7 @@ fn bare_file_name(p: &mut Parser<'_>, first: usize) {
 }
 
 /// `"main" [ params ] group` (the keyword may be missing after an error).
-fn main(p: &mut Parser<'_>) {
+pub(crate) fn main(p: &mut Parser<'_>) {
     p.start(MAIN);
     p.eat(MAIN_KW);
     params_then_group(

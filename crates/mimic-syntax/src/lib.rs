@@ -22,6 +22,7 @@ mod grammar;
 mod lexer;
 pub mod number;
 mod parser;
+mod reparse;
 mod syntax_kind;
 mod token_set;
 mod tree_builder;
@@ -32,6 +33,7 @@ pub use code::{Code, Severity};
 pub use error::SyntaxError;
 pub use lexer::{lex, lex_with_errors};
 pub use parser::MAX_NESTING;
+pub use reparse::{Edit, Reparsed};
 pub use rowan::{TextRange, TextSize};
 pub use syntax_kind::{MimicLanguage, SyntaxKind};
 
@@ -142,11 +144,24 @@ pub fn parse(text: &str) -> Parse {
     let lexed = lexer::tokenize(text);
     let mut p = parser::Parser::new(&lexed);
     grammar::source_file(&mut p);
-    let (green, mut errors, suppressed) = p.finish_tree();
-    // Lexer errors, except those replaced by a parser error (both lists are
-    // in source order: merge with two cursors).
+    let (green, errors, suppressed) = p.finish_tree();
+    Parse {
+        green,
+        errors: merge_errors(errors, &suppressed, &lexed.errors).into(),
+    }
+}
+
+/// The errors of a parse: the parser's `errors`, then the `lexer`'s errors
+/// except those inside a `suppressed` range (replaced by a parser error),
+/// stably sorted by start offset (so at one offset the parser's come first).
+pub(crate) fn merge_errors(
+    mut errors: Vec<SyntaxError>,
+    suppressed: &[TextRange],
+    lexer: &[SyntaxError],
+) -> Vec<SyntaxError> {
+    // Both lists are in source order: merge with two cursors.
     let mut next_suppressed = suppressed.iter().peekable();
-    for error in &lexed.errors {
+    for error in lexer {
         while next_suppressed
             .peek()
             .is_some_and(|r| r.end() <= error.range.start() && !r.contains_range(error.range))
@@ -161,10 +176,7 @@ pub fn parse(text: &str) -> Parse {
         }
     }
     errors.sort_by_key(|e| e.range.start());
-    Parse {
-        green,
-        errors: errors.into(),
-    }
+    errors
 }
 
 /// Whether `text` has the form of an IDENT of spec §1,

@@ -43,6 +43,9 @@ pub(crate) struct Parser<'t> {
     /// The closing brackets expected by the open groups, innermost last
     /// (its length is the current group nesting).
     open: Vec<SyntaxKind>,
+    /// Set when the grammar looked past the last token or before the first
+    /// one (see [`Parser::looked_outside`]).
+    outside: std::cell::Cell<bool>,
     /// Lookaheads left before the parser counts as stuck.
     #[cfg(debug_assertions)]
     fuel: std::cell::Cell<u32>,
@@ -60,9 +63,42 @@ impl<'t> Parser<'t> {
             errors: Vec::new(),
             suppressed: Vec::new(),
             open: Vec::new(),
+            outside: std::cell::Cell::new(false),
             #[cfg(debug_assertions)]
             fuel: std::cell::Cell::new(FUEL),
         }
+    }
+
+    /// A parser for a fragment of a text (a block the reparser parses on its
+    /// own) inside groups that `open` closes, outermost first.
+    pub(crate) fn fragment(lexed: &'t Lexed<'t>, open: Vec<SyntaxKind>) -> Parser<'t> {
+        let mut p = Parser::new(lexed);
+        p.open = open;
+        p
+    }
+
+    /// Whether the grammar looked at the end of the tokens (EOF, the text's
+    /// length) or before the first one (the end of a previous token, the
+    /// trivia before it). A fragment parsed without looking outside makes
+    /// the decisions it would make inside the whole text.
+    pub(crate) fn looked_outside(&self) -> bool {
+        self.outside.get()
+    }
+
+    /// Notes a look outside the tokens.
+    #[cold]
+    fn outside(&self) {
+        self.outside.set(true);
+    }
+
+    /// Whether every token (significant or not) has been added to the tree.
+    pub(crate) fn consumed_all(&self) -> bool {
+        self.sp == self.sig.len() && self.raw == self.lexed.len()
+    }
+
+    /// Returns the finished fragment: its one node and the parser's errors.
+    pub(crate) fn finish_fragment(self) -> (Option<GreenNode>, Vec<SyntaxError>, Vec<TextRange>) {
+        (self.builder.finish_fragment(), self.errors, self.suppressed)
     }
 
     /// Returns the tree (the root node must be finished).
@@ -72,6 +108,7 @@ impl<'t> Parser<'t> {
 
     /// Adds every remaining token (the trailing trivia) to the open node.
     pub(crate) fn bump_rest(&mut self) {
+        self.outside();
         self.emit_raw_until(self.lexed.len());
         self.sp = self.sig.len();
     }
@@ -86,7 +123,13 @@ impl<'t> Parser<'t> {
             assert!(fuel > 0, "the parser is stuck at token {}", self.sp);
             self.fuel.set(fuel - 1);
         }
-        self.sig_kinds.get(self.sp + n).copied().unwrap_or(EOF)
+        match self.sig_kinds.get(self.sp + n) {
+            Some(&kind) => kind,
+            None => {
+                self.outside();
+                EOF
+            }
+        }
     }
 
     /// The kind of the current significant token, or [`EOF`].
@@ -106,14 +149,21 @@ impl<'t> Parser<'t> {
 
     /// Whether every significant token has been consumed.
     pub(crate) fn at_eof(&self) -> bool {
-        self.sp >= self.sig.len()
+        let eof = self.sp >= self.sig.len();
+        if eof {
+            self.outside();
+        }
+        eof
     }
 
     /// The range of the current token (empty at the end of the text at EOF).
     pub(crate) fn current_range(&self) -> TextRange {
         match self.sig.get(self.sp) {
             Some(&i) => self.lexed.range(i as usize),
-            None => TextRange::empty(self.text_len()),
+            None => {
+                self.outside();
+                TextRange::empty(self.text_len())
+            }
         }
     }
 
@@ -121,11 +171,15 @@ impl<'t> Parser<'t> {
     pub(crate) fn current_text(&self) -> &'t str {
         match self.sig.get(self.sp) {
             Some(&i) => token_text(self.lexed, i as usize),
-            None => "",
+            None => {
+                self.outside();
+                ""
+            }
         }
     }
 
     pub(crate) fn text_len(&self) -> TextSize {
+        self.outside();
         TextSize::new(self.lexed.text.len() as u32)
     }
 
@@ -133,7 +187,10 @@ impl<'t> Parser<'t> {
     pub(crate) fn prev_end(&self) -> TextSize {
         match self.sp.checked_sub(1).and_then(|p| self.sig.get(p)) {
             Some(&i) => TextSize::new(self.lexed.starts[i as usize + 1]),
-            None => TextSize::new(0),
+            None => {
+                self.outside();
+                TextSize::new(0)
+            }
         }
     }
 
@@ -145,10 +202,13 @@ impl<'t> Parser<'t> {
     /// True if a line break stands between the previous significant token
     /// (or ERROR_TOKEN) and the current one.
     pub(crate) fn newline_before_current(&self) -> bool {
-        let end = self
-            .sig
-            .get(self.sp)
-            .map_or(self.lexed.len(), |&i| i as usize);
+        let end = match self.sig.get(self.sp) {
+            Some(&i) => i as usize,
+            None => {
+                self.outside();
+                self.lexed.len()
+            }
+        };
         let mut i = end;
         while i > 0 {
             i -= 1;
@@ -160,6 +220,7 @@ impl<'t> Parser<'t> {
                 return true;
             }
         }
+        self.outside();
         false
     }
 
@@ -176,6 +237,9 @@ impl<'t> Parser<'t> {
             }
             i += 1;
         }
+        if i >= self.lexed.len() {
+            self.outside();
+        }
         (i, newline)
     }
 
@@ -185,7 +249,13 @@ impl<'t> Parser<'t> {
 
     /// The kind of raw token `i`, or [`EOF`] after the last.
     pub(crate) fn raw_kind(&self, i: usize) -> SyntaxKind {
-        self.lexed.kinds.get(i).copied().unwrap_or(EOF)
+        match self.lexed.kinds.get(i) {
+            Some(&kind) => kind,
+            None => {
+                self.outside();
+                EOF
+            }
+        }
     }
 
     pub(crate) fn raw_range(&self, i: usize) -> TextRange {
@@ -219,10 +289,13 @@ impl<'t> Parser<'t> {
 
     /// Adds the trivia before the current significant token to the open node.
     fn flush_trivia(&mut self) {
-        let end = self
-            .sig
-            .get(self.sp)
-            .map_or(self.lexed.len(), |&i| i as usize);
+        let end = match self.sig.get(self.sp) {
+            Some(&i) => i as usize,
+            None => {
+                self.outside();
+                self.lexed.len()
+            }
+        };
         self.emit_raw_until(end);
     }
 
@@ -259,6 +332,8 @@ impl<'t> Parser<'t> {
             self.emit_raw_until(i as usize + 1);
             self.sp += 1;
             self.refuel();
+        } else {
+            self.outside();
         }
     }
 

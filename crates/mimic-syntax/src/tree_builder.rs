@@ -224,6 +224,14 @@ impl TreeBuilder {
         self.children.push(NodeOrToken::Node(node));
     }
 
+    /// The finished fragment: its single node, if the grammar built exactly one.
+    pub(crate) fn finish_fragment(self) -> Option<GreenNode> {
+        match self.children.as_slice() {
+            [NodeOrToken::Node(node)] if self.parents.is_empty() => Some(node.clone()),
+            _ => None,
+        }
+    }
+
     /// The finished tree: the single root node.
     pub(crate) fn finish(mut self) -> GreenNode {
         while !self.parents.is_empty() {
