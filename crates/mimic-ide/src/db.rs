@@ -77,6 +77,10 @@ pub(crate) struct SourceFile {
     /// The files it reads.
     #[returns(clone)]
     pub(crate) links: Arc<Links>,
+    /// The parse of `text` when the host built it incrementally (see
+    /// [`crate::AnalysisHost::edit_file`]); `None`: [`parse`] parses the text.
+    #[returns(clone)]
+    pub(crate) reparsed: Option<Parse>,
 }
 
 /// The editor settings.
@@ -114,11 +118,17 @@ pub(crate) fn text_of(db: &dyn salsa::Database, file: SourceFile) -> Arc<str> {
     file.text(db).unwrap_or_else(|| Arc::from(""))
 }
 
-/// The syntax tree of a program. Never backdated: any change of the text
-/// changes the lossless tree, so comparing trees would be wasted work.
+/// The syntax tree of a program: the host's incremental reparse when it
+/// made one (always equal to a parse of the text), else a parse of the
+/// text. Never backdated: any change of the text changes the lossless tree,
+/// so comparing trees would be wasted work; the item queries downstream
+/// compare their parts instead.
 #[salsa::tracked(returns(clone), no_eq)]
 pub(crate) fn parse(db: &dyn salsa::Database, file: SourceFile) -> Parse {
-    mimic_syntax::parse(&text_of(db, file))
+    match file.reparsed(db) {
+        Some(parse) => parse,
+        None => mimic_syntax::parse(&text_of(db, file)),
+    }
 }
 
 /// The line index of any file.

@@ -76,6 +76,15 @@ pub(crate) fn normalize(path: &Path) -> PathBuf {
     out
 }
 
+/// `offset` clamped to `text` and rounded down to a character boundary.
+fn floor_char_boundary(text: &str, offset: u32) -> usize {
+    let mut offset = (offset as usize).min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    offset
+}
+
 /// The contents of a file on disk, `None` when missing or not UTF-8.
 fn read_disk(path: &Path) -> Option<Arc<str>> {
     let bytes = std::fs::read(path).ok()?;
@@ -105,6 +114,41 @@ impl AnalysisHost {
         self.open.insert(id);
         if file.text(&self.db).as_deref() != Some(&*text) {
             file.set_text(&mut self.db).to(Some(text));
+            file.set_reparsed(&mut self.db).to(None);
+        }
+        self.update_links(file);
+        id
+    }
+
+    /// Applies `edits` to an open document (registered as for
+    /// [`AnalysisHost::set_file_text`] if new) and reparses a program
+    /// incrementally from its last parse (see [`mimic_syntax::Parse::reparse`]):
+    /// each edit's range is in bytes of the text left by the edits before
+    /// it, clamped to that text and rounded down to character boundaries.
+    /// The result is the same as `set_file_text` with the final text.
+    pub fn edit_file(&mut self, path: &Path, edits: &[crate::TextEdit]) -> FileId {
+        self.cancel_snapshots();
+        let file = self.ensure(path);
+        let id = file.id(&self.db);
+        self.open.insert(id);
+        let mut text = db::text_of(&self.db, file).to_string();
+        let mut parse = (file_kind(file.path(&self.db)) == FileKind::Program)
+            .then(|| db::parse(&self.db, file));
+        for edit in edits {
+            let start = floor_char_boundary(&text, edit.range.0);
+            let end = floor_char_boundary(&text, edit.range.1).max(start);
+            text.replace_range(start..end, &edit.new_text);
+            if let Some(old) = &parse {
+                let edit = mimic_syntax::Edit::new(
+                    mimic_syntax::TextRange::new((start as u32).into(), (end as u32).into()),
+                    edit.new_text.clone(),
+                );
+                parse = Some(old.reparse(&edit, &text).0);
+            }
+        }
+        if file.text(&self.db).as_deref() != Some(text.as_str()) {
+            file.set_text(&mut self.db).to(Some(Arc::from(text)));
+            file.set_reparsed(&mut self.db).to(parse);
         }
         self.update_links(file);
         id
@@ -221,7 +265,8 @@ impl AnalysisHost {
         }
         let id = FileId(self.files.len() as u32);
         let text = read_disk(&path);
-        let file = SourceFile::new(&self.db, id, path.clone(), text, Arc::new(Links::default()));
+        let links = Arc::new(Links::default());
+        let file = SourceFile::new(&self.db, id, path.clone(), text, links, None);
         Arc::make_mut(&mut self.files).push(file);
         self.by_path.insert(path, file);
         file
@@ -233,6 +278,7 @@ impl AnalysisHost {
         let text = read_disk(file.path(&self.db));
         if file.text(&self.db) != text {
             file.set_text(&mut self.db).to(text);
+            file.set_reparsed(&mut self.db).to(None);
         }
         self.update_links(file);
     }

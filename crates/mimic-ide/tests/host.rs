@@ -334,3 +334,100 @@ fn snapshot_is_send_and_static() {
     fn assert_send<T: Send + 'static>() {}
     assert_send::<mimic_ide::Snapshot>();
 }
+
+/// Everything an editor shows of `file`, for comparing two hosts.
+fn views(host: &AnalysisHost, file: mimic_ide::FileId, len: u32) -> String {
+    let snap = host.snapshot();
+    let hovers: Vec<_> = (0..len)
+        .step_by(7)
+        .map(|offset| snap.hover(file, offset).unwrap())
+        .collect();
+    format!(
+        "{:?}\n{:?}\n{:?}\n{:?}",
+        snap.diagnostics(file).unwrap(),
+        hovers,
+        snap.code_lenses(file).unwrap(),
+        snap.inlay_hints(file, (0, len)).unwrap()
+    )
+}
+
+/// An edit replacing `range` by `text`.
+fn text_edit(range: (u32, u32), text: &str) -> mimic_ide::TextEdit {
+    mimic_ide::TextEdit {
+        range,
+        new_text: text.to_string(),
+    }
+}
+
+#[test]
+fn edits_give_what_the_final_text_gives() {
+    let (mut host, path, file) = items_host();
+    let mut text = ITEMS.to_string();
+    // Typing, deleting, pasting, breaking and mending the program; some
+    // edits in one call (each in the text the one before left).
+    let steps: Vec<Vec<(&str, usize, &str)>> = vec![
+        vec![("value=0.3", 9, "value=0.35")],
+        vec![("eyelid", 0, "jaw; "), ("blink;", 0, "nod; ")],
+        vec![("in=1,", 0, "out=2, ")],
+        vec![("def nod {", 9, "def nod ["), ("0.35>;\n}", 8, "0.35>;\n]")],
+        vec![("main {", 6, "main { /* "), ("both;", 0, "*/ ")],
+        vec![("jaw <out", 0, "\"")],
+        vec![("\"jaw", 1, "")],
+        vec![("both;", 5, "")],
+        vec![("def both", 0, "def late { x; }\r\n")],
+    ];
+    for step in steps {
+        let mut edits = Vec::new();
+        for (anchor, delete, insert) in step {
+            let start = text.find(anchor).expect("anchor") as u32;
+            let edit = text_edit((start, start + delete as u32), insert);
+            text.replace_range(start as usize..(start as usize + delete), insert);
+            edits.push(edit);
+        }
+        // `edits` apply in order, so their ranges refer to successive texts.
+        assert_eq!(host.edit_file(&path, &edits), file);
+        assert_eq!(&*host.snapshot().file_text(file).unwrap(), text.as_str());
+        let mut fresh = AnalysisHost::new();
+        let fresh_file = fresh.set_file_text(&path, Arc::from(text.as_str()));
+        let len = text.len() as u32;
+        assert_eq!(
+            views(&host, file, len),
+            views(&fresh, fresh_file, len),
+            "{text}"
+        );
+    }
+    // Out-of-range and mid-character offsets are clamped, never a panic.
+    host.edit_file(
+        &path,
+        &[text_edit((u32::MAX, u32::MAX), "é"), text_edit((5, 2), "")],
+    );
+    let end = host.snapshot().file_text(file).unwrap().len() as u32;
+    host.edit_file(&path, &[text_edit((end - 1, end), "x")]);
+    let final_text = host.snapshot().file_text(file).unwrap();
+    assert!(final_text.ends_with('x'), "{final_text:?}");
+}
+
+#[test]
+fn an_edit_inside_a_definition_through_edit_file_relowers_only_it() {
+    let (mut host, _path, file) = items_host();
+    let path = host.path(file);
+    let start = ITEMS.find("value=0.3").unwrap() as u32 + 6;
+    host.edit_file(&path, &[text_edit((start, start + 3), "0.4")]);
+    let snap = host.snapshot();
+    let _ = snap.diagnostics(file).unwrap();
+    let _ = snap.code_lenses(file).unwrap();
+    let log = host.take_query_log();
+    let count = |query: &str| log.iter().filter(|l| l.starts_with(query)).count();
+    assert_eq!(count("lower_item("), 1, "{log:#?}");
+    assert_eq!(count("item_layout("), 1, "{log:#?}");
+    // A comment typed inside `main` lowers nothing again.
+    let start = ITEMS.find("  both;").unwrap() as u32;
+    host.edit_file(&path, &[text_edit((start, start), "  // later\n")]);
+    let _ = host.snapshot().diagnostics(file).unwrap();
+    let log = host.take_query_log();
+    assert_eq!(
+        log.iter().filter(|l| l.starts_with("lower_item(")).count(),
+        0,
+        "{log:#?}"
+    );
+}
