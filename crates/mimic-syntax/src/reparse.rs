@@ -216,14 +216,24 @@ fn merge_region(
 
 fn reparse_token(old: &Parse, root: &SyntaxNode, edit: &Edit) -> Option<Parse> {
     if edit.delete.is_empty() {
-        // An insertion between two tokens may extend either.
-        match root.token_at_offset(edit.delete.start()) {
-            rowan::TokenAtOffset::None => None,
-            rowan::TokenAtOffset::Single(token) => reparse_one_token(old, &token, edit),
-            rowan::TokenAtOffset::Between(left, right) => {
-                reparse_one_token(old, &left, edit).or_else(|| reparse_one_token(old, &right, edit))
-            }
-        }
+        // An insertion between two tokens may extend either (the left one
+        // first). `covering_element` finds a token by binary search, where
+        // `token_at_offset` scans the children of wide groups.
+        let offset = edit.delete.start();
+        let found = match root.covering_element(edit.delete) {
+            NodeOrToken::Token(token) => token,
+            NodeOrToken::Node(node) => node.first_token()?,
+        };
+        let range = found.text_range();
+        let (left, right) = if range.start() == offset && range.end() != offset {
+            (found.prev_token(), Some(found))
+        } else if range.end() == offset {
+            (Some(found.clone()), found.next_token())
+        } else {
+            (Some(found), None)
+        };
+        left.and_then(|t| reparse_one_token(old, &t, edit))
+            .or_else(|| right.and_then(|t| reparse_one_token(old, &t, edit)))
     } else {
         match root.covering_element(edit.delete) {
             NodeOrToken::Token(token) => reparse_one_token(old, &token, edit),
