@@ -13,10 +13,9 @@ use crate::db::SourceFile;
 use crate::semantics::{item_keys, lower_item, resolved};
 use crate::util::spans_summary;
 
-/// At most this many expansions of one text are listed in its lens.
-const LENS_SPANS: usize = 3;
-/// At most this many expansions of one action are shown in its hint.
-const HINT_SPANS: usize = 2;
+/// At most this many expansions of one text are listed, in its lens and in
+/// its inlay hint alike (then `+N more`).
+pub(crate) const SPANS: usize = 2;
 
 /// The entries of one action or group of the source, with every
 /// expansion, and their summaries.
@@ -28,8 +27,8 @@ pub(crate) struct TextEntries {
     pub(crate) kind: EntryKind,
     /// The entries, in timeline order.
     pub(crate) entries: Vec<usize>,
-    /// The lens title: `0 s → 10 s · 20 s → 30 s · +2 more`.
-    pub(crate) lens: String,
+    /// The spans of its expansions: `0 s → 10 s · 20 s → 30 s · +2 more`.
+    pub(crate) spans: String,
     /// The inlay hint label: ` ⟨0 s → 10 s · +1 more⟩`.
     pub(crate) hint: String,
 }
@@ -84,11 +83,12 @@ impl TimelineIndex {
             .into_iter()
             .map(|(source, kind, ids)| {
                 let list = entries(&ids);
+                let spans = spans_summary(&list, SPANS, " · ");
                 TextEntries {
                     source,
                     kind,
-                    lens: spans_summary(&list, LENS_SPANS, " · "),
-                    hint: format!(" ⟨{}⟩", spans_summary(&list, HINT_SPANS, " · ")),
+                    hint: format!(" ⟨{spans}⟩"),
+                    spans,
                     entries: ids,
                 }
             })

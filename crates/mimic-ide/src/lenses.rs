@@ -1,48 +1,128 @@
-//! Code lenses: the resolved times of every group and action, and the
-//! program's length with a command to compile it.
+//! Code lenses: one line above `main`, each definition and each nested
+//! group — never above an atomic action, whose times are inlay hints.
+//!
+//! | lens | title | click |
+//! | --- | --- | --- |
+//! | `main` | `main · 262 s · ▶ preview` | `mimic.preview` of the document |
+//! | `def NAME` | `def blink · 2 uses · parallel · 0 s → 0.2 s · 1.2 s → 1.4 s` | — |
+//! | `defxpr NAME` | `defxpr smile · 1 use` | — |
+//! | a nested group | `parallel · 35 s → 72 s (37 s)` | — |
+//!
+//! A group or macro expanded more than once lists at most
+//! [`crate::index::SPANS`] spans, then `+N more` — the rule of the inlay
+//! hints. A group written as a macro's body is described by the macro's
+//! lens rather than by a lens of its own.
 
+use std::collections::HashSet;
+
+use mimic_analysis::item::ItemKind;
+use mimic_analysis::{EntryKind, SourceRef};
 use mimic_syntax::ast::AstNode;
 use serde_json::json;
 
 use crate::db::{SourceFile, parse};
+use crate::index::TextEntries;
 use crate::semantics::analysis;
-use crate::util::{node_range, token_range};
+use crate::util::{node_range, secs, span_with_duration, token_range};
 use crate::{CodeLens, LensCommand};
 
-/// The lenses of a program: its length on `main`, then the times of every
-/// action and group (from the timeline index, so only their places are
-/// computed per request).
+/// The command of the lens on `main`: the live preview (a client may show
+/// it in the editor; any other gets its URL as a message).
+pub const PREVIEW_COMMAND: &str = "mimic.preview";
+
+/// The lenses of a program, in source order of their items.
 pub(crate) fn code_lenses(db: &dyn salsa::Database, file: SourceFile) -> Vec<CodeLens> {
     let analysis = analysis(db, file);
     let Some(program) = analysis.program() else {
         return Vec::new();
     };
+    let errors = crate::diagnostics::diagnostics(db, file)
+        .iter()
+        .filter(|d| d.severity == crate::Severity::Error)
+        .count();
+    // With errors the length is that of a partly resolved program: the
+    // lens on `main` counts the errors instead.
+    let main = match errors {
+        0 => secs(program.duration),
+        1 => "1 error".to_string(),
+        n => format!("{n} errors"),
+    };
+    let index = crate::index::timeline_index(db, file);
     let mut lenses = Vec::new();
-    let main = parse(db, file).tree().main();
-    if let Some(main) = main {
-        let range = main
-            .main_kw()
-            .map_or_else(|| node_range(main.syntax()), |t| token_range(&t));
+    let mut bodies = HashSet::new();
+    for (def, d) in analysis.definitions.list.iter() {
+        let uses = analysis.uses.uses.iter().filter(|u| u.def == def).count();
+        let uses = match uses {
+            0 => "no uses".to_string(),
+            1 => "1 use".to_string(),
+            n => format!("{n} uses"),
+        };
+        let mut title = match d.kind {
+            ItemKind::Expression => format!("defxpr {} · {uses}", d.name),
+            _ => format!("def {} · {uses}", d.name),
+        };
+        if let Some(body) = analysis.macro_body(def) {
+            bodies.insert(body);
+            if let Some(text) = index.texts().iter().find(|t| t.source == body) {
+                title.push_str(&format!(" · {}", group_title(program, text)));
+            }
+        }
         lenses.push(CodeLens {
-            range,
-            title: format!("T = {}", crate::util::secs(program.duration)),
-            command: Some(LensCommand {
-                name: "mimic.compile".to_string(),
-                arguments: json!([{
-                    "uri": null,
-                    "file": file.path(db).display().to_string(),
-                    "format": "json",
-                }]),
-            }),
+            range: analysis.def_range(def),
+            title,
+            command: None,
         });
     }
-    let index = crate::index::timeline_index(db, file);
-    lenses.extend(index.texts().iter().map(|text| CodeLens {
-        range: analysis.source_map.node_range(text.source),
-        title: text.lens.clone(),
-        command: None,
-    }));
+    lenses.extend(main_lens(db, file, &main));
+    lenses.extend(
+        index
+            .texts()
+            .iter()
+            .filter(|t| t.kind.is_group() && !is_body(&bodies, t.source))
+            .map(|text| CodeLens {
+                range: analysis.source_map.node_range(text.source),
+                title: group_title(program, text),
+                command: None,
+            }),
+    );
+    lenses.sort_by_key(|l| l.range.0);
     lenses
+}
+
+/// The lens on `main`: `main · LENGTH · ▶ preview`, a click opens the preview.
+fn main_lens(db: &dyn salsa::Database, file: SourceFile, what: &str) -> Option<CodeLens> {
+    let main = parse(db, file).tree().main()?;
+    let range = main
+        .main_kw()
+        .map_or_else(|| node_range(main.syntax()), |t| token_range(&t));
+    Some(CodeLens {
+        range,
+        title: format!("main · {what} · ▶ preview"),
+        command: Some(LensCommand {
+            name: PREVIEW_COMMAND.to_string(),
+            arguments: json!([{ "uri": null }]),
+        }),
+    })
+}
+
+/// Whether `source` is the body group of a macro.
+fn is_body(bodies: &HashSet<SourceRef>, source: SourceRef) -> bool {
+    bodies.contains(&source)
+}
+
+/// `parallel · 35 s → 72 s (37 s)`, or the spans of every expansion.
+fn group_title(program: &mimic_analysis::ResolvedProgram, text: &TextEntries) -> String {
+    let kind = match text.kind {
+        EntryKind::Sequence => "sequence",
+        _ => "parallel",
+    };
+    match text.entries.as_slice() {
+        [one] => {
+            let e = &program.timeline[*one];
+            format!("{kind} · {}", span_with_duration(e.start, e.end))
+        }
+        _ => format!("{kind} · {}", text.spans),
+    }
 }
 
 #[cfg(test)]
@@ -67,54 +147,65 @@ mod tests {
         expected.assert_eq(&out);
     }
 
+    /// The paper's example: `main` and its eight groups, nothing on actions.
     #[test]
     fn table2() {
         check(
             include_str!("../../../examples/paper-table2.mimic"),
             expect![[r#"
-            line 1: T = 262 s [mimic.compile [{"file":"/mimic-fixture/main.mimic","format":"json","uri":null}]]
-            line 2: 0 s → 132 s
-            line 3: 0 s → 132 s
-            line 4: 0 s → 132 s
-            line 5: 0 s → 30 s
-            line 6: 30 s → 35 s
-            line 8: 35 s → 72 s
-            line 9: 35 s → 72 s
-            line 11: 50 s → 60 s
-            line 13: 45 s → 65 s
-            line 15: 72 s → 97 s
-            line 16: 97 s → 132 s
-            line 17: 97 s → 122 s
-            line 18: 107 s → 132 s
-            line 19: 107 s → 117 s
-            line 21: 122 s → 132 s
-            line 27: 132 s → 152 s
-            line 28: 132 s → 152 s
-            line 29: 132 s → 152 s
-            line 32: 152 s → 262 s
-            line 33: 152 s → 262 s
-            line 34: 152 s → 262 s
-            line 35: 152 s → 182 s
-            line 36: 182 s → 187 s
-            line 38: 197 s → 212 s
-            line 39: 212 s → 237 s
-            line 40: 237 s → 262 s
-            line 42: 162 s → 252 s
-        "#]],
+                line 1: main · 262 s · ▶ preview [mimic.preview [{"uri":null}]]
+                line 2: parallel · 0 s → 132 s (132 s)
+                line 4: sequence · 0 s → 132 s (132 s)
+                line 8: parallel · 35 s → 72 s (37 s)
+                line 16: parallel · 97 s → 132 s (35 s)
+                line 18: sequence · 107 s → 132 s (25 s)
+                line 27: parallel · 132 s → 152 s (20 s)
+                line 32: parallel · 152 s → 262 s (110 s)
+                line 34: sequence · 152 s → 262 s (110 s)
+            "#]],
         );
     }
 
     #[test]
     fn macros_and_expressions() {
         check(
-            "//- /smile.xpr\nmouth 1\ncheek 1\n//- /main.mimic\ndefxpr smile \"smile.xpr\"\ndef blink [ eyelid <in=0.1, out=0.1, value=1>; ]\nmain {\n  blink;\n  smile <in=1>;\n  blink;\n}\n",
+            "//- /smile.xpr\nmouth 1\ncheek 1\n//- /main.mimic\ndefxpr smile \"smile.xpr\"\ndef blink [ eyelid <in=0.1, out=0.1, value=1>; ]\ndef unused { jaw <in=1, value=1>; }\nmain {\n  blink;\n  smile <in=1>;\n  blink;\n}\n",
             expect![[r#"
-                line 3: T = 1.4 s [mimic.compile [{"file":"/mimic-fixture/main.mimic","format":"json","uri":null}]]
-                line 2: 0 s → 0.2 s · 1.2 s → 1.4 s
-                line 2: 0 s → 0.2 s · 1.2 s → 1.4 s
-                line 4: 0 s → 0.2 s
-                line 5: 0.2 s → 1.2 s
-                line 6: 1.2 s → 1.4 s
+                line 1: defxpr smile · 1 use
+                line 2: def blink · 2 uses · parallel · 0 s → 0.2 s · 1.2 s → 1.4 s
+                line 3: def unused · no uses
+                line 4: main · 1.4 s · ▶ preview [mimic.preview [{"uri":null}]]
+            "#]],
+        );
+    }
+
+    /// Every expansion past the second is counted, as in the inlay hints.
+    #[test]
+    fn same_truncation_as_hints() {
+        let spec = "def b { [ jaw <in=1, value=1>; ] }\nmain { b; b; b; b; }\n";
+        check(
+            spec,
+            expect![[r#"
+                line 1: def b · 4 uses · sequence · 0 s → 1 s · 1 s → 2 s · +2 more
+                line 1: parallel · 0 s → 1 s · 1 s → 2 s · +2 more
+                line 2: main · 4 s · ▶ preview [mimic.preview [{"uri":null}]]
+            "#]],
+        );
+        let f = Fixture::new(spec);
+        let hints = f.snap().inlay_hints(f.file, (0, 34)).unwrap();
+        assert_eq!(hints.len(), 1);
+        assert!(hints[0].label.ends_with("· +2 more⟩"), "{hints:?}");
+    }
+
+    /// With errors, `main` counts them; what resolved keeps its times.
+    #[test]
+    fn errors_counted_on_main() {
+        check(
+            "def broken { jaw <in=1, value=0.5, min=0>; }\nmain { [ jaw <in=1, value=1>; ] }",
+            expect![[r#"
+                line 1: def broken · no uses
+                line 2: main · 1 error · ▶ preview [mimic.preview [{"uri":null}]]
+                line 2: parallel · 0 s → 1 s (1 s)
             "#]],
         );
     }

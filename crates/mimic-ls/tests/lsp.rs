@@ -84,22 +84,29 @@ fn paper_table2_features() {
         .into_iter()
         .flatten()
         .filter_map(|l| l["command"]["command"].as_str())
+        .filter(|c| !c.is_empty())
         .collect();
-    assert!(commands.contains(&"mimic.compile"), "{lenses}");
-    // The lens's command runs as it is (its arguments carry the URI).
+    // Nine lenses: `main` and its eight groups.
+    assert_eq!(titles.len(), 9, "{lenses}");
+    // Only `main` runs a command: the preview; the lens's command runs as
+    // it is (its argument carries the URI).
+    assert_eq!(commands, ["mimic.preview"], "{lenses}");
     let lens = lenses
         .as_array()
         .into_iter()
         .flatten()
-        .find(|l| l["command"]["command"] == "mimic.compile")
+        .find(|l| l["command"]["command"] == "mimic.preview")
         .map(|l| l["command"].clone())
         .unwrap_or_default();
+    assert_eq!(lens["arguments"][0]["uri"], uri, "{lens}");
     let run = c.call(
         "workspace/executeCommand",
-        json!({ "command": "mimic.compile", "arguments": lens["arguments"] }),
+        json!({ "command": "mimic.preview", "arguments": lens["arguments"] }),
     );
     assert!(
-        run["text"].as_str().is_some_and(|t| t.contains("\"jaw\"")),
+        run["url"]
+            .as_str()
+            .is_some_and(|u| u.starts_with("http://127.0.0.1:")),
         "{run}"
     );
 

@@ -8,7 +8,9 @@
 --   diagnostics   an error on the `broken` line with a code like E0123
 --   hover         on the first `[`: "parallel" and "0 s → 132 s";
 --                 on main's `{`: "sequence" and "0 s → 262 s"
---   code lens     at least one title containing "→"
+--   code lens     at least one title containing "→", none on an action line,
+--                 and the one on `main` runs mimic.preview (the plugin's
+--                 handler of that command opens the preview)
 --   rename        `blink` -> `wink` changes the definition and both uses
 --   compile       :MimicCompile json (new buffer, at the rate of the project's
 --                 mimic.toml: the plugin sends no rate) and csv (written to a file)
@@ -195,6 +197,15 @@ check('code lens titles with →', function()
     end
   end
   assert(#titles > 0, 'no code lens title contains →: ' .. vim.inspect(lenses))
+  local on_main = vim.tbl_filter(function(l)
+    return l.command and l.command.command == 'mimic.preview'
+  end, lenses)
+  assert(#on_main == 1, 'no lens runs mimic.preview: ' .. vim.inspect(lenses))
+  assert(vim.lsp.commands['mimic.preview'] ~= nil, 'the plugin handles no mimic.preview lens')
+  local action_line = find('eyelid_right <min=0.325')
+  for _, lens in ipairs(lenses) do
+    assert(lens.range.start.line ~= action_line, 'a lens on an action line: ' .. vim.inspect(lens))
+  end
   say('     ' .. titles[1])
 end)
 

@@ -16,7 +16,7 @@ import {
 } from "vscode-languageclient/node";
 import { compileArguments, Format, interpretCompileResult, interpretPlotResult, outputFromCommandArg, plotArguments } from "./compile";
 import { debounce, errorHtml, plotHtml, REFRESH_DEBOUNCE_MS } from "./plot";
-import { PreviewClient, Previews } from "./preview";
+import { PREVIEW_COMMAND, PreviewClient, Previews } from "./preview";
 import { INSTALL_COMMAND, resolveServerPath } from "./serverPath";
 import { showTimeline } from "./timeline";
 import { answerConfiguration, MimicSettings, needsRestart, readSettings, toServerSettings } from "./settings";
@@ -73,6 +73,19 @@ async function startClient(context: vscode.ExtensionContext): Promise<void> {
         // initializationOptions, not VS Code's raw `mimic` section.
         configuration: (params) => answerConfiguration(params.items, currentSettings()),
       },
+      // The code lens on `main` runs `mimic.preview` on its document: open
+      // the preview beside the editor rather than drop the server's URL.
+      executeCommand: async (command, args, next) => {
+        const uri = command === PREVIEW_COMMAND ? lensDocumentUri(args) : undefined;
+        const doc = uri && vscode.workspace.textDocuments.find((d) => d.uri.toString() === uri);
+        if (!doc || !previews) return next(command, args);
+        try {
+          await previews.open(doc);
+        } catch (e) {
+          vscode.window.showErrorMessage(`MIMIC: the preview failed: ${e instanceof Error ? e.message : e}`);
+        }
+        return undefined;
+      },
     },
   };
   // The id "mimic" makes the client honour `mimic.trace.server`.
@@ -97,6 +110,13 @@ function runningClient(): LanguageClient | undefined {
   if (client && client.state === State.Running) return client;
   vscode.window.showErrorMessage(`MIMIC: the language server is not running. Install it with \`${INSTALL_COMMAND}\`.`);
   return undefined;
+}
+
+/** The document of a `mimic.preview` lens command (`[{ "uri": ... }]`). */
+function lensDocumentUri(args: unknown[]): string | undefined {
+  const first = args[0] as { uri?: unknown } | string | undefined;
+  if (typeof first === "string") return first;
+  return typeof first?.uri === "string" ? first.uri : undefined;
 }
 
 function mimicEditorDocument(): vscode.TextDocument | undefined {

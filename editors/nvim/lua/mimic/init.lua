@@ -230,6 +230,14 @@ function M.setup(opts)
       end
     end,
   }
+  -- The code lens on `main` runs mimic.preview: open the preview in the
+  -- browser (as :MimicPreview) instead of only showing the server's URL.
+  vim.lsp.commands['mimic.preview'] = function(command, ctx)
+    local arg = command.arguments and command.arguments[1]
+    local uri = type(arg) == 'table' and arg.uri or arg
+    local bufnr = type(uri) == 'string' and vim.uri_to_bufnr(uri) or ctx.bufnr
+    require('mimic.preview').open(bufnr)
+  end
   vim.lsp.enable('mimic_ls')
   vim.api.nvim_create_autocmd('BufWritePost', {
     group = vim.api.nvim_create_augroup('mimic_watched_files', { clear = true }),
