@@ -9,12 +9,25 @@
 //! | define the unknown name as a macro before `main` | E0101 |
 //! | remove `right` inside a sequence | E0208 |
 //! | add the missing `value=` / `min=` / `max=` | E0212, E0213 |
-//! | remove the unused definition | W0105 |
+//! | remove the unused definition (and the comment after it) | W0105 |
+//!
+//! The first fix of each diagnostic is its preferred one (`isPreferred`):
+//! the analysis lists a "did you mean" suggestion before the definition of
+//! a new macro. "Define as a macro" inserts a body with one fade on a real
+//! parameter — the profile's closest to the unknown name, else one the
+//! program already drives — and is offered only where the use's `< >`
+//! holds nothing a macro use refuses (so that it adds no error).
 
+use mimic_analysis::names::did_you_mean;
+use mimic_analysis::params::{Position, read_list};
 use mimic_analysis::{Fix, ParamFill};
+use mimic_syntax::SyntaxKind::*;
+use mimic_syntax::SyntaxNode;
+use mimic_syntax::ast::{AstNode, ParamList};
 
-use crate::db::{SourceFile, text_of};
+use crate::db::{SourceFile, parse, text_of};
 use crate::semantics::analysis;
+use crate::util::token_at;
 use crate::{Assist, AssistKind, FileId, IdeDiagnostic, SourceChange, TextEdit};
 
 /// The quick fixes of the diagnostics that touch `range`.
@@ -25,11 +38,26 @@ pub(crate) fn code_actions(
 ) -> Vec<Assist> {
     let diagnostics = crate::diagnostics::diagnostics(db, file);
     let text = text_of(db, file);
-    let main = {
-        let analysis = analysis(db, file);
-        analysis.items.main().map(|m| analysis.items[m].offset)
+    let analysis = analysis(db, file);
+    let main = analysis.items.main().map(|m| analysis.items[m].offset);
+    let profile: Vec<&str> = analysis
+        .config
+        .config
+        .parameters
+        .keys()
+        .map(|k| &**k)
+        .collect();
+    let used: Vec<&str> = analysis
+        .program()
+        .map(|p| p.parameters.keys().map(|k| &**k).collect())
+        .unwrap_or_default();
+    let ctx = Ctx {
+        text: &text,
+        main,
+        root: Some(parse(db, file).syntax_node()),
+        profile,
+        used,
     };
-    let ctx = Ctx { text: &text, main };
     assists(&ctx, file.id(db), &diagnostics, range)
 }
 
@@ -45,13 +73,15 @@ fn assists(
         if d.range.0 > range.1 || range.0 > d.range.1 {
             continue;
         }
+        let mut first = true;
         for fix in &d.fixes {
-            let Some((title, edits)) = edits(ctx, fix) else {
+            let Some((title, edits)) = edits(ctx, d, fix) else {
                 continue;
             };
             out.push(Assist {
                 title,
                 kind: AssistKind::QuickFix,
+                preferred: std::mem::take(&mut first),
                 diagnostic_code: Some(d.code),
                 change: SourceChange {
                     edits: vec![(file, edits)],
@@ -67,6 +97,12 @@ struct Ctx<'a> {
     text: &'a str,
     /// Where `main` starts, if there is one.
     main: Option<u32>,
+    /// The program's tree (for the uses of unknown names).
+    root: Option<SyntaxNode>,
+    /// The animation parameters of the profile.
+    profile: Vec<&'a str>,
+    /// The parameters the program drives.
+    used: Vec<&'a str>,
 }
 
 /// An edit.
@@ -78,7 +114,7 @@ fn edit(range: (u32, u32), new_text: impl Into<String>) -> TextEdit {
 }
 
 /// The title and edits of one fix.
-fn edits(ctx: &Ctx<'_>, fix: &Fix) -> Option<(String, Vec<TextEdit>)> {
+fn edits(ctx: &Ctx<'_>, d: &IdeDiagnostic, fix: &Fix) -> Option<(String, Vec<TextEdit>)> {
     Some(match fix {
         Fix::Insert { at, text } => (format!("Add `{text}`"), vec![edit((*at, *at), text)]),
         Fix::QuoteFileName { range, quoted } => (
@@ -91,9 +127,18 @@ fn edits(ctx: &Ctx<'_>, fix: &Fix) -> Option<(String, Vec<TextEdit>)> {
         ),
         Fix::DefineMacro { name } => {
             let at = ctx.main?;
+            if !macro_use_fits(ctx.root.as_ref()?, d.range.0) {
+                return None;
+            }
+            let parameter = did_you_mean(name, ctx.profile.iter().copied())
+                .or_else(|| ctx.used.first().map(|p| p.to_string()))
+                .or_else(|| ctx.profile.first().map(|p| p.to_string()))?;
             (
                 format!("Define `{name}` as a macro"),
-                vec![edit((at, at), format!("def {name} {{\n  \n}}\n"))],
+                vec![edit(
+                    (at, at),
+                    format!("def {name} {{\n  {parameter} <in=1, value=1>;\n}}\n"),
+                )],
             )
         }
         Fix::RemoveParam {
@@ -120,7 +165,10 @@ fn edits(ctx: &Ctx<'_>, fix: &Fix) -> Option<(String, Vec<TextEdit>)> {
         } => add_params(ctx, *list, *close, *has_params, params)?,
         Fix::RemoveDefinition { range } => (
             "Remove the unused definition".to_string(),
-            vec![edit(whole_lines(ctx.text, *range), "")],
+            vec![edit(
+                whole_lines(ctx.text, with_comment(ctx.text, *range)),
+                "",
+            )],
         ),
     })
 }
@@ -156,6 +204,33 @@ fn add_params(
         format!("Add `{}`", written.join("`, `")),
         vec![edit((close, close), text)],
     ))
+}
+
+/// Whether the action whose name starts at `at` has no parameter a macro
+/// use refuses (`in`, `value`, ...).
+fn macro_use_fits(root: &SyntaxNode, at: u32) -> bool {
+    let Some(action) = token_at(root, at)
+        .and_then(|t| t.parent())
+        .filter(|p| p.kind() == NAMED_ACTION)
+    else {
+        return false;
+    };
+    let list = action.children().find_map(ParamList::cast);
+    read_list(list.as_ref())
+        .names()
+        .iter()
+        .all(|n| n.allowed_on(Position::Macro))
+}
+
+/// `range` with the line comment that follows it on its last line.
+fn with_comment(text: &str, (a, b): (u32, u32)) -> (u32, u32) {
+    let rest = &text[b as usize..];
+    let line = &rest[..rest.find('\n').unwrap_or(rest.len())];
+    if line.trim_start().starts_with("//") {
+        (a, b + line.trim_end().len() as u32)
+    } else {
+        (a, b)
+    }
 }
 
 /// `range` widened to whole lines when nothing else stands on them.
@@ -195,9 +270,10 @@ mod tests {
                 .map(|(_, e)| e.clone())
                 .unwrap_or_default();
             out.push_str(&format!(
-                "{} [{}]\n{}\n",
+                "{} [{}]{}\n{}\n",
                 a.title,
                 a.diagnostic_code.map_or("", crate::Code::as_str),
+                if a.preferred { " preferred" } else { "" },
                 apply_edits(&f.text, &edits).replace(" \n", "·\n")
             ));
         }
@@ -209,10 +285,10 @@ mod tests {
         check(
             "defxpr smile smile.xpr\nmain { smile; }",
             expect![[r#"
-            Quote the file name: "smile.xpr" [E0015]
-            defxpr smile "smile.xpr"
-            main { smile; }
-        "#]],
+                Quote the file name: "smile.xpr" [E0015] preferred
+                defxpr smile "smile.xpr"
+                main { smile; }
+            "#]],
         );
     }
 
@@ -221,28 +297,19 @@ mod tests {
         check(
             "//- /mimic.toml\nprofile = \"paper\"\n[constants]\nblink = 0.1\n//- /main.mimic\nmain {\n  jwa <in=1, value=1>;\n  jaw <in=1, valeu=1>;\n  jaw <in=1, value=blnk>;\n}",
             expect![[r#"
-                Change to `jaw` [E0101]
+                Change to `jaw` [E0101] preferred
                 main {
                   jaw <in=1, value=1>;
                   jaw <in=1, valeu=1>;
                   jaw <in=1, value=blnk>;
                 }
-                Define `jwa` as a macro [E0101]
-                def jwa {
-                 ·
-                }
-                main {
-                  jwa <in=1, value=1>;
-                  jaw <in=1, valeu=1>;
-                  jaw <in=1, value=blnk>;
-                }
-                Change to `value` [E0201]
+                Change to `value` [E0201] preferred
                 main {
                   jwa <in=1, value=1>;
                   jaw <in=1, value=1>;
                   jaw <in=1, value=blnk>;
                 }
-                Change to `blink` [E0107]
+                Change to `blink` [E0107] preferred
                 main {
                   jwa <in=1, value=1>;
                   jaw <in=1, valeu=1>;
@@ -252,16 +319,65 @@ mod tests {
         );
     }
 
+    /// The suggestion is preferred; the macro gets a body that is an
+    /// action on the closest parameter of the profile.
+    #[test]
+    fn define_macro_with_a_body() {
+        check(
+            "//- /mimic.toml\nprofile = \"paper\"\n//- /main.mimic\nmain {\n  jwa <left=1>;\n  [ eyelid_rigth; ]\n}",
+            expect![[r#"
+                Change to `jaw` [E0101] preferred
+                main {
+                  jaw <left=1>;
+                  [ eyelid_rigth; ]
+                }
+                Define `jwa` as a macro [E0101]
+                def jwa {
+                  jaw <in=1, value=1>;
+                }
+                main {
+                  jwa <left=1>;
+                  [ eyelid_rigth; ]
+                }
+                Change to `eyelid_right` [E0101] preferred
+                main {
+                  jwa <left=1>;
+                  [ eyelid_right; ]
+                }
+                Define `eyelid_rigth` as a macro [E0101]
+                def eyelid_rigth {
+                  eyelid_right <in=1, value=1>;
+                }
+                main {
+                  jwa <left=1>;
+                  [ eyelid_rigth; ]
+                }
+            "#]],
+        );
+    }
+
+    #[test]
+    fn remove_unused_definition_with_its_comment() {
+        check(
+            "def a { jaw <in=1, value=1>; } // trailing\nmain { jaw <in=1, value=1>; }\n",
+            expect![[r#"
+                Remove the unused definition [W0105] preferred
+                main { jaw <in=1, value=1>; }
+
+            "#]],
+        );
+    }
+
     #[test]
     fn remove_right_in_sequence() {
         check(
             "main { jaw <in=1, right, value=1>; <right> [ jaw <in=1, value=1>; ] }",
             expect![[r#"
-            Remove `right` [E0208]
-            main { jaw <in=1, value=1>; <right> [ jaw <in=1, value=1>; ] }
-            Remove `right` [E0208]
-            main { jaw <in=1, right, value=1>; [ jaw <in=1, value=1>; ] }
-        "#]],
+                Remove `right` [E0208] preferred
+                main { jaw <in=1, value=1>; <right> [ jaw <in=1, value=1>; ] }
+                Remove `right` [E0208] preferred
+                main { jaw <in=1, right, value=1>; [ jaw <in=1, value=1>; ] }
+            "#]],
         );
     }
 
@@ -270,11 +386,11 @@ mod tests {
         check(
             "main [ jaw <in=1,hold=2>; jaw <max=1, period=2>; ]",
             expect![[r#"
-            Add `value=1` [E0212]
-            main [ jaw <in=1,hold=2,value=1>; jaw <max=1, period=2>; ]
-            Add `min=0` [E0213]
-            main [ jaw <in=1,hold=2>; jaw <max=1, period=2, min=0>; ]
-        "#]],
+                Add `value=1` [E0212] preferred
+                main [ jaw <in=1,hold=2,value=1>; jaw <max=1, period=2>; ]
+                Add `min=0` [E0213] preferred
+                main [ jaw <in=1,hold=2>; jaw <max=1, period=2, min=0>; ]
+            "#]],
         );
     }
 
@@ -283,11 +399,11 @@ mod tests {
         check(
             "def unused {\n  jaw <in=1, value=1>;\n}\ndef used { jaw <in=1, value=1>; }\nmain { used; }\n",
             expect![[r#"
-            Remove the unused definition [W0105]
-            def used { jaw <in=1, value=1>; }
-            main { used; }
+                Remove the unused definition [W0105] preferred
+                def used { jaw <in=1, value=1>; }
+                main { used; }
 
-        "#]],
+            "#]],
         );
     }
 
@@ -305,9 +421,13 @@ mod tests {
         let before = snap.code_actions(f.file, whole).unwrap();
         assert!(before.len() >= 8, "{before:#?}");
         let diagnostics = snap.diagnostics(f.file).unwrap();
+        let root = mimic_syntax::parse(&f.text).syntax_node();
         let ctx = super::Ctx {
             text: &f.text,
             main: f.text.find("main").map(|m| m as u32),
+            root: Some(root),
+            profile: vec!["jaw"],
+            used: Vec::new(),
         };
         let reworded: Vec<crate::IdeDiagnostic> = diagnostics
             .into_iter()
@@ -329,9 +449,9 @@ mod tests {
         check(
             "main { jaw <in=1, value=1> }",
             expect![[r#"
-            Add `;` [E0010]
-            main { jaw <in=1, value=1>; }
-        "#]],
+                Add `;` [E0010] preferred
+                main { jaw <in=1, value=1>; }
+            "#]],
         );
     }
 }

@@ -34,6 +34,8 @@
 
 mod api;
 mod assists;
+#[cfg(test)]
+mod assists_tests;
 mod completion;
 mod db;
 mod diagnostics;
@@ -330,10 +332,8 @@ pub struct Fold {
 /// The kinds of code actions.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
 pub enum AssistKind {
-    /// Fixes a diagnostic.
+    /// Fixes a diagnostic (no refactoring is offered yet).
     QuickFix,
-    /// Changes the code without fixing anything.
-    Refactor,
 }
 
 /// A code action.
@@ -343,6 +343,9 @@ pub struct Assist {
     pub title: String,
     /// Quick fix or refactoring.
     pub kind: AssistKind,
+    /// Whether it is the preferred fix of its diagnostic (exactly one per
+    /// diagnostic: its first fix).
+    pub preferred: bool,
     /// The code of the diagnostic it fixes.
     pub diagnostic_code: Option<Code>,
     /// The edits.

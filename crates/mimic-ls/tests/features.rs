@@ -196,6 +196,18 @@ fn quick_fix_for_unknown_name() {
         apply_edits(text, &edits).contains("main { blink; }"),
         "{fix}"
     );
+    // Both "Change to `blink`" and "Define `blnk` as a macro" are offered;
+    // exactly one is preferred, the suggestion, so that a client may
+    // apply it without asking.
+    let preferred: Vec<&Value> = actions
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter(|a| a["isPreferred"] == true)
+        .collect();
+    assert_eq!(actions.as_array().map(Vec::len), Some(2), "{actions}");
+    assert_eq!(preferred.len(), 1, "{actions}");
+    assert_eq!(preferred[0]["title"], "Change to `blink`", "{actions}");
     assert!(c.shutdown().success());
 }
 

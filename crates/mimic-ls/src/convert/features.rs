@@ -437,9 +437,8 @@ pub fn code_action(
         title: a.title.clone(),
         kind: Some(match a.kind {
             AssistKind::QuickFix => CodeActionKind::QUICKFIX,
-            AssistKind::Refactor => CodeActionKind::REFACTOR,
         }),
-        is_preferred: (a.kind == AssistKind::QuickFix && !diagnostics.is_empty()).then_some(true),
+        is_preferred: a.preferred.then_some(true),
         diagnostics: (!diagnostics.is_empty()).then_some(diagnostics),
         edit: Some(workspace_edit(edits, uri_of)),
         ..lsp::CodeAction::default()
