@@ -1,5 +1,12 @@
 //! Hover: what the group, action, name or parameter under the cursor is,
-//! with its resolved times.
+//! with its resolved times. Blanks and comments have no hover (not the one
+//! of the group around them).
+//!
+//! Numbers: a number with at most six significant digits — every number a
+//! user writes, in practice — is shown as written (`0.325`, `2.5`, `1`);
+//! a longer one, which only a computation makes (the frequency of
+//! `period=3`, a blended level), is rounded to three significant digits,
+//! keeping every digit before the point (`0.333`, `1.33`, `33333`).
 
 use std::fmt::Write as _;
 
@@ -36,6 +43,17 @@ pub(crate) fn hover(db: &dyn salsa::Database, file: SourceFile, offset: u32) -> 
     }
     let root = parse(db, file).syntax_node();
     let token = token_at(&root, offset)?;
+    let between_actions = token.parent().is_some_and(|p| {
+        matches!(
+            p.kind(),
+            SEQUENCE | PARALLEL | GROUP_ACTION | MAIN | MACRO_DEF | XPR_DEF | SOURCE_FILE
+        )
+    });
+    if matches!(token.kind(), LINE_COMMENT | BLOCK_COMMENT)
+        || (token.kind().is_trivia() && between_actions)
+    {
+        return None;
+    }
     let analysis = analysis(db, file);
     let text = text_of(db, file);
     let index = crate::index::timeline_index(db, file);
@@ -70,9 +88,31 @@ pub(crate) fn hover(db: &dyn salsa::Database, file: SourceFile, offset: u32) -> 
     None
 }
 
-/// A number as written by Rust's shortest form (`0.2`, `1`).
-fn num(v: f64) -> String {
-    format!("{v}")
+/// A number as the module's documentation says: as written up to six
+/// significant digits, else rounded to three (never in the integer part).
+pub(crate) fn num(v: f64) -> String {
+    let shortest = format!("{v}");
+    let significant = shortest
+        .chars()
+        .filter(char::is_ascii_digit)
+        .skip_while(|&c| c == '0')
+        .count();
+    if significant <= 6 || !v.is_finite() || v == 0.0 {
+        return shortest;
+    }
+    let magnitude = v.abs().log10().floor() as i32 + 1;
+    let decimals = (3 - magnitude).max(0) as usize;
+    let rounded: f64 = format!("{v:.decimals$}").parse().unwrap_or(v);
+    format!("{rounded}")
+}
+
+/// `1 parameter`, `2 parameters`.
+fn count(n: usize, one: &str, many: &str) -> String {
+    if n == 1 {
+        format!("1 {one}")
+    } else {
+        format!("{n} {many}")
+    }
 }
 
 /// `**fade** `jaw``.
@@ -110,11 +150,11 @@ fn node_hover(ctx: &Ctx<'_>, node: &SyntaxNode) -> Option<Hover> {
         .and_then(|a| a.name())
         .map(|t| t.text().to_string());
     let (Some(program), Some(at)) = (ctx.analysis.program(), at) else {
-        return Some(untimed(range));
+        return Some(untimed(ctx, range));
     };
     let entries = ctx.index.entries(at);
     let Some(&first_index) = entries.first() else {
-        return Some(untimed(range));
+        return Some(untimed(ctx, range));
     };
     let first = &program.timeline[first_index];
     let list: Vec<&TimelineEntry> = entries.iter().map(|&i| &program.timeline[i]).collect();
@@ -139,13 +179,47 @@ fn node_hover(ctx: &Ctx<'_>, node: &SyntaxNode) -> Option<Hover> {
     })
 }
 
-/// The hover of an action the timeline does not hold.
-fn untimed(range: (u32, u32)) -> Hover {
-    Hover {
-        range,
-        markdown: "not in the timeline: it has errors, or it is in a definition that is never used"
-            .to_string(),
-    }
+/// The hover of an action the timeline does not hold: the first error
+/// inside it, else the unused definition around it.
+fn untimed(ctx: &Ctx<'_>, range: (u32, u32)) -> Hover {
+    let diagnostics = crate::diagnostics::diagnostics(ctx.db, ctx.file);
+    let error = diagnostics.iter().find(|d| {
+        d.severity == crate::Severity::Error && d.range.0 >= range.0 && d.range.1 <= range.1
+    });
+    let unused = ctx
+        .analysis
+        .definitions
+        .list
+        .iter()
+        .find(|(id, _)| {
+            let def = ctx.analysis.def_range(*id);
+            def.0 <= range.0 && range.1 <= def.1
+        })
+        .map(|(_, d)| d.name.clone());
+    let markdown = match (error, unused) {
+        (Some(d), _) => format!(
+            "not in the timeline: {} {}",
+            d.code.as_str(),
+            d.message
+        ),
+        (None, Some(name)) => {
+            format!("not in the timeline: it is in `{name}`, which is never used")
+        }
+        (None, None) => {
+            let first = diagnostics
+                .iter()
+                .find(|d| d.severity == crate::Severity::Error);
+            match first {
+                Some(d) => format!(
+                    "not in the timeline: the program has errors, the first {} {}",
+                    d.code.as_str(),
+                    d.message
+                ),
+                None => "not in the timeline".to_string(),
+            }
+        }
+    };
+    Hover { range, markdown }
 }
 
 /// Shape, blend, profile range, curve and connect of an atomic action.
@@ -391,7 +465,7 @@ fn levels_table<'a>(out: &mut String, levels: impl Iterator<Item = (&'a str, f64
         let _ = write!(out, "\n| `{parameter}` | {} |", num(level));
     }
     if !any {
-        out.push_str("\n\nno levels");
+        out.push_str("\n\nthe expression sets no parameter");
     }
 }
 
@@ -496,9 +570,9 @@ fn main_hover(ctx: &Ctx<'_>, main: &SyntaxNode) -> Option<Hover> {
             }
             let _ = write!(
                 out,
-                "\n\n{} atomic actions on {} parameters",
-                program.actions.len(),
-                program.parameters.len()
+                "\n\n{} on {}",
+                count(program.actions.len(), "atomic action", "atomic actions"),
+                count(program.parameters.len(), "parameter", "parameters")
             );
             out
         }

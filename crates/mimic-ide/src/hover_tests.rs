@@ -214,12 +214,66 @@ fn main_keyword() {
 }
 
 #[test]
-fn whitespace_in_sequence_hovers_the_sequence() {
+fn indentation_in_sequence_has_no_hover() {
     check(
         "main {\n  jaw <in=1, value=1>;\n $0 jaw <in=2, value=1>;\n}",
+        expect![[r#"no hover"#]],
+    );
+}
+
+#[test]
+fn comment_in_group_has_no_hover() {
+    check(
+        "main [\n  jaw <in=1, value=1>;\n  // a no$0te\n  /* and */ jaw <in=2, value=1>;\n]",
+        expect![[r#"no hover"#]],
+    );
+    check(
+        "main [\n  jaw <in=1, value=1>;\n  // a note\n  /* an$0d */ jaw <in=2, value=1>;\n]",
+        expect![[r#"no hover"#]],
+    );
+}
+
+#[test]
+fn numbers_as_written_or_rounded() {
+    check(
+        "main [ $0brow <min=0.325, max=0.375, period=3>; jaw <in=3, value=1>; ]",
         expect![[r#"
-        (5, 54) "{\n  jaw <in=1, value=1>;\n  jaw"
-        **sequence** · 0 s → 3 s (3 s)"#]],
+            (7, 45) "brow <min=0.325, max=0.375, pe"
+            **oscillation** `brow` · 0 s → 3 s (3 s)
+
+            shape `sin` · blend `add` · `brow`: no range, rest 0
+
+            between 0.325 and 0.375 · 0.333 Hz (period 3 s) · elastic: spans to the end of its parallel"#]],
+    );
+    assert_eq!(super::num(0.1 + 0.2), "0.3");
+    assert_eq!(super::num(1.0 / 7.0), "0.143");
+    assert_eq!(super::num(100.0 / 3.0), "33.3");
+    assert_eq!(super::num(1e5 / 3.0), "33333");
+    assert_eq!(super::num(0.0125), "0.0125");
+    assert_eq!(super::num(-2.5), "-2.5");
+}
+
+#[test]
+fn one_parameter() {
+    check(
+        "ma$0in { jaw <in=1, value=1>; }",
+        expect![[r#"
+            (0, 4) "main"
+            **main** · T = 1 s
+
+            sequence · 0 s → 1 s (1 s)
+
+            1 atomic action on 1 parameter"#]],
+    );
+}
+
+#[test]
+fn an_unused_definition_is_named() {
+    check(
+        "def never { $0jaw <in=1, value=1>; }\nmain { jaw <in=1, value=1>; }",
+        expect![[r#"
+            (12, 32) "jaw <in=1, value=1>;"
+            not in the timeline: it is in `never`, which is never used"#]],
     );
 }
 
@@ -228,8 +282,8 @@ fn broken_program_does_not_panic() {
     check(
         "main { jaw <in=1, value=$0",
         expect![[r#"
-        (7, 24) "jaw <in=1, value="
-        not in the timeline: it has errors, or it is in a definition that is never used"#]],
+            (7, 24) "jaw <in=1, value="
+            not in the timeline: E0021 `=` without a value: expected a number or a name after it"#]],
     );
 }
 
