@@ -2,13 +2,19 @@
 //! action and not yet written), constants after `=`, names of animation
 //! parameters, macros and expressions where an action starts, keywords at
 //! the top level, and parameter names at the start of a `.xpr` line.
+//!
+//! Every item has documentation (a parameter's rules, a macro's or an
+//! expression's text, an animation parameter's range) and replaces the
+//! whole word being typed. Inside a `def`, neither the macro itself nor a
+//! macro that uses it (directly or through others) is offered: using one
+//! there would be a recursion (E0104).
 
 use std::collections::BTreeSet;
 
-use mimic_analysis::ItemKind;
 use mimic_analysis::params::{
     Holder, ListClass, ParamName, Position, VOCABULARY, ValueRule, classify, read_list,
 };
+use mimic_analysis::{DefId, ItemKind};
 use mimic_syntax::SyntaxKind::*;
 use mimic_syntax::ast::{AstNode, ParamList};
 use mimic_syntax::{SyntaxNode, SyntaxToken, TextSize};
@@ -46,12 +52,47 @@ pub(crate) fn completions(
     let root = parse(db, file).syntax_node();
     let analysis = analysis(db, file);
     let (word, context) = context(&root, offset);
-    match context {
+    let mut items = match context {
         Context::ParamName(list) => param_names(&analysis, &list, word.as_ref()),
         Context::ParamValue(name) => constants(&analysis, &name),
-        Context::Action => action_names(db, file, &analysis, &root, word.as_ref()),
+        Context::Action => {
+            let text = text_of(db, file);
+            action_names(db, file, &analysis, &root, word.as_ref(), &text, offset)
+        }
         Context::TopLevel => keywords(&root),
         Context::None => Vec::new(),
+    };
+    let replace = word.as_ref().map_or((offset, offset), token_range);
+    for item in &mut items {
+        item.replace = replace;
+    }
+    items
+}
+
+/// The macros whose use at `offset` would be a recursion: the `def`
+/// around it and every macro that uses that one, directly or not.
+fn recursive_here(analysis: &ProgramAnalysis, offset: u32) -> BTreeSet<DefId> {
+    let mut out = BTreeSet::new();
+    let Some(current) = analysis
+        .items
+        .at_offset(offset)
+        .and_then(|item| analysis.definitions.of_item(item))
+    else {
+        return out;
+    };
+    out.insert(current);
+    loop {
+        let before = out.len();
+        for u in &analysis.uses.uses {
+            if let Some(inside) = u.inside
+                && out.contains(&u.def)
+            {
+                out.insert(inside);
+            }
+        }
+        if out.len() == before {
+            return out;
+        }
     }
 }
 
@@ -242,6 +283,7 @@ fn param_names(
             "fade",
             "in, hold, out, value",
             &format!("in=${{1:1}},hold=${{2:1}},out=${{3:1}},value=${{4:{value}}}"),
+            "A fade: in `in` seconds to `value`, held `hold` seconds, out in `out` seconds.",
         ));
     }
     let oscillation_like = matches!(position, None | Some(Position::Oscillation));
@@ -253,6 +295,7 @@ fn param_names(
             "oscillation",
             "min, max, period",
             "min=${1},max=${2},period=${3}",
+            "An oscillation between `min` and `max`, one cycle every `period` seconds.",
         ));
     }
     for spec in &VOCABULARY {
@@ -270,19 +313,26 @@ fn param_names(
             detail: Some(spec.docs.short.to_string()),
             insert_text,
             is_snippet: false,
+            documentation: Some(format!(
+                "{}\n\n{}\n\nAllowed on {}.",
+                spec.docs.summary, spec.docs.usage, spec.docs.allowed
+            )),
+            replace: (0, 0),
         });
     }
     items
 }
 
 /// A snippet item.
-fn snippet(label: &str, detail: &str, body: &str) -> CompletionItem {
+fn snippet(label: &str, detail: &str, body: &str, documentation: &str) -> CompletionItem {
     CompletionItem {
         label: label.to_string(),
         kind: CompletionKind::Snippet,
         detail: Some(detail.to_string()),
         insert_text: body.to_string(),
         is_snippet: true,
+        documentation: Some(documentation.to_string()),
+        replace: (0, 0),
     }
 }
 
@@ -303,6 +353,11 @@ fn constants(analysis: &ProgramAnalysis, name: &str) -> Vec<CompletionItem> {
             detail: Some(format!("= {}", value.to_f64())),
             insert_text: name.to_string(),
             is_snippet: false,
+            documentation: Some(format!(
+                "**constant** `{name}` = {}, from the project file or the `defines` setting",
+                value.to_f64()
+            )),
+            replace: (0, 0),
         })
         .collect()
 }
@@ -329,13 +384,16 @@ fn action_names(
     analysis: &ProgramAnalysis,
     root: &SyntaxNode,
     word: Option<&SyntaxToken>,
+    text: &str,
+    offset: u32,
 ) -> Vec<CompletionItem> {
     let config = &analysis.config.config;
     let mut items = Vec::new();
     let mut seen = BTreeSet::new();
     let index = crate::index::timeline_index(db, file);
+    let recursive = recursive_here(analysis, offset);
     for (id, def) in analysis.definitions.list.iter() {
-        if def.duplicate || !seen.insert(def.name.to_string()) {
+        if def.duplicate || !seen.insert(def.name.to_string()) || recursive.contains(&id) {
             continue;
         }
         let (kind, detail) = match def.kind {
@@ -361,15 +419,13 @@ fn action_names(
                 (CompletionKind::Macro, detail)
             }
         };
-        items.push(item(&def.name, kind, Some(detail)));
+        let mut it = item(&def.name, kind, Some(detail));
+        it.documentation = Some(crate::hover::def_text(text, analysis.def_range(id)));
+        items.push(it);
     }
     for (name, info) in &config.parameters {
         if seen.insert(name.to_string()) {
-            items.push(item(
-                name,
-                CompletionKind::AnimationParameter,
-                Some(parameter_detail(info)),
-            ));
+            items.push(parameter_item(name, info));
         }
     }
     if !config.has_profile() {
@@ -385,26 +441,47 @@ fn action_names(
                     .is_some_and(|p| matches!(p.kind(), NAMED_ACTION | KEYFRAME_ACTION))
                 && seen.insert(token.text().to_string())
             {
-                items.push(item(
+                let mut it = item(
                     token.text(),
                     CompletionKind::AnimationParameter,
                     Some("used in this program".to_string()),
+                );
+                it.documentation = Some(format!(
+                    "animation parameter `{}`, already driven in this program (no profile is chosen)",
+                    token.text()
                 ));
+                items.push(it);
             }
         }
     }
     items
 }
 
-/// A plain item.
+/// A plain item; its documentation is its detail until set otherwise.
 fn item(label: &str, kind: CompletionKind, detail: Option<String>) -> CompletionItem {
     CompletionItem {
         label: label.to_string(),
         kind,
+        documentation: detail.clone(),
         detail,
         insert_text: label.to_string(),
         is_snippet: false,
+        replace: (0, 0),
     }
+}
+
+/// An animation parameter of the profile.
+fn parameter_item(name: &str, info: &mimic_analysis::ParameterInfo) -> CompletionItem {
+    let mut it = item(
+        name,
+        CompletionKind::AnimationParameter,
+        Some(parameter_detail(info)),
+    );
+    it.documentation = Some(format!(
+        "animation parameter `{name}` of the profile: {}",
+        parameter_detail(info)
+    ));
+    it
 }
 
 /// The keywords, at the top level (`main` only while there is none).
@@ -445,16 +522,15 @@ fn xpr_completions(db: &dyn salsa::Database, file: SourceFile, offset: u32) -> V
         return Vec::new();
     }
     let config = project_config(db, file);
+    let start = (offset as usize - typed.trim_start().len()) as u32;
     config
         .config
         .parameters
         .iter()
         .map(|(name, info)| {
-            item(
-                name,
-                CompletionKind::AnimationParameter,
-                Some(parameter_detail(info)),
-            )
+            let mut it = parameter_item(name, info);
+            it.replace = (start, offset);
+            it
         })
         .collect()
 }

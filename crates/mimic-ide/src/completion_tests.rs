@@ -228,3 +228,44 @@ fn expression_file_parameters() {
     "#]],
     );
 }
+
+/// Inside `def b`, neither `b` nor `a` (which uses `b`) is offered: both
+/// would be a recursion (E0104); `c` is.
+#[test]
+fn no_recursive_macro() {
+    check(
+        "def a { b; }\ndef b { jaw <in=1, value=1>; $0 }\ndef c { jaw <in=1, value=1>; }\nmain { a; c; }",
+        expect![[r#"
+            Macro c (macro · 1 s)
+            AnimationParameter jaw (used in this program)
+        "#]],
+    );
+}
+
+/// Every item replaces the whole word under the cursor and is documented.
+#[test]
+fn replaces_the_word_and_has_documentation() {
+    let f = Fixture::new("def blink { jaw <in=1, value=1>; }\nmain { bl$0ink_old; }");
+    let items = f.snap().completions(f.file, f.offset()).unwrap();
+    let start = f.text.find("blink_old").unwrap() as u32;
+    assert!(!items.is_empty());
+    for item in &items {
+        assert_eq!(item.replace, (start, start + 9), "{item:?}");
+        assert!(item.documentation.is_some(), "{item:?}");
+    }
+    let blink = items.iter().find(|i| i.label == "blink").unwrap();
+    expect![[r#"
+        ```mimic
+        def blink { jaw <in=1, value=1>; }
+        ```"#]]
+    .assert_eq(blink.documentation.as_deref().unwrap_or_default());
+    let f = Fixture::new("main { jaw <in=1, val$0>; }");
+    let items = f.snap().completions(f.file, f.offset()).unwrap();
+    let value = items.iter().find(|i| i.label == "value").unwrap();
+    let start = f.text.find("val>").unwrap() as u32;
+    assert_eq!(value.replace, (start, start + 3));
+    let f = Fixture::new("main { jaw <$0>; }");
+    let items = f.snap().completions(f.file, f.offset()).unwrap();
+    assert!(items.iter().all(|i| i.replace == (f.offset(), f.offset())));
+    assert!(items.iter().all(|i| i.documentation.is_some()));
+}

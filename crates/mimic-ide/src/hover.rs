@@ -197,11 +197,7 @@ fn untimed(ctx: &Ctx<'_>, range: (u32, u32)) -> Hover {
         })
         .map(|(_, d)| d.name.clone());
     let markdown = match (error, unused) {
-        (Some(d), _) => format!(
-            "not in the timeline: {} {}",
-            d.code.as_str(),
-            d.message
-        ),
+        (Some(d), _) => format!("not in the timeline: {} {}", d.code.as_str(), d.message),
         (None, Some(name)) => {
             format!("not in the timeline: it is in `{name}`, which is never used")
         }
@@ -360,7 +356,7 @@ fn expression_details(out: &mut String, program: &ResolvedProgram, index: usize)
 }
 
 /// The text of a definition (up to 8 lines).
-fn def_text(text: &str, range: (u32, u32)) -> String {
+pub(crate) fn def_text(text: &str, range: (u32, u32)) -> String {
     let body = text.get(range.0 as usize..range.1 as usize).unwrap_or("");
     let lines: Vec<&str> = body.lines().collect();
     let mut shown = lines.iter().take(8).copied().collect::<Vec<_>>().join("\n");

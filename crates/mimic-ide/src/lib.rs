@@ -241,6 +241,11 @@ pub struct CompletionItem {
     pub insert_text: String,
     /// Whether `insert_text` is an LSP snippet (`${1:x}` placeholders).
     pub is_snippet: bool,
+    /// What it is, in Markdown (a parameter's rules, a macro's text).
+    pub documentation: Option<String>,
+    /// The byte range `insert_text` replaces: the word being typed, or
+    /// the empty range at the cursor.
+    pub replace: (u32, u32),
 }
 
 /// A place to go to.

@@ -375,7 +375,7 @@ impl LanguageServer for Server {
             let items = cx.snap.completions(cx.file, cx.offset(p.position))?;
             Ok(items
                 .iter()
-                .map(|c| convert::completion(c, cx.caps.snippets))
+                .map(|c| convert::completion(&cx.rope, c, cx.caps.snippets, cx.enc))
                 .collect())
         });
         Ok(r.await?.map(CompletionResponse::Array))

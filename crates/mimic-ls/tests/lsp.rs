@@ -123,6 +123,18 @@ fn paper_table2_features() {
         .collect();
     assert!(labels.contains(&"hold"), "{labels:?}");
     assert!(!labels.contains(&"min"), "{labels:?}");
+    // Each item is documented and inserted by a textEdit at the cursor.
+    let hold = items
+        .as_array()
+        .into_iter()
+        .flatten()
+        .find(|i| i["label"] == "hold")
+        .cloned()
+        .unwrap_or_default();
+    assert_eq!(hold["documentation"]["kind"], "markdown", "{hold}");
+    assert_eq!(hold["textEdit"]["newText"], "hold=", "{hold}");
+    assert_eq!(hold["textEdit"]["range"]["start"]["character"], col, "{hold}");
+    assert_eq!(hold["textEdit"]["range"]["end"]["character"], col, "{hold}");
 
     let compiled = c.call(
         "workspace/executeCommand",

@@ -295,8 +295,15 @@ pub fn strip_snippet(s: &str) -> String {
     out
 }
 
-/// A completion item; snippets become plain text when the client lacks them.
-pub fn completion(c: &CompletionItem, snippets: bool) -> lsp::CompletionItem {
+/// A completion item; snippets become plain text when the client lacks
+/// them. The text goes in a `textEdit` replacing the word being typed, and
+/// the documentation is Markdown.
+pub fn completion(
+    rope: &Rope,
+    c: &CompletionItem,
+    snippets: bool,
+    enc: Encoding,
+) -> lsp::CompletionItem {
     let (insert_text, format) = if c.is_snippet && snippets {
         (c.insert_text.clone(), InsertTextFormat::SNIPPET)
     } else if c.is_snippet {
@@ -308,7 +315,16 @@ pub fn completion(c: &CompletionItem, snippets: bool) -> lsp::CompletionItem {
         label: c.label.clone(),
         kind: Some(completion_kind(c.kind)),
         detail: c.detail.clone(),
-        insert_text: Some(insert_text),
+        documentation: c.documentation.as_ref().map(|d| {
+            lsp::Documentation::MarkupContent(MarkupContent {
+                kind: MarkupKind::Markdown,
+                value: d.clone(),
+            })
+        }),
+        text_edit: Some(lsp::CompletionTextEdit::Edit(lsp::TextEdit {
+            range: range(rope, c.replace, enc),
+            new_text: insert_text,
+        })),
         insert_text_format: Some(format),
         ..lsp::CompletionItem::default()
     }
