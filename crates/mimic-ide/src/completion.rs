@@ -197,7 +197,7 @@ fn param_name(param: &SyntaxNode) -> String {
 }
 
 /// The names written in a parameter list, except the one being typed.
-fn written(list: &SyntaxNode, word: Option<&SyntaxToken>) -> Vec<ParamName> {
+pub(crate) fn written(list: &SyntaxNode, word: Option<&SyntaxToken>) -> Vec<ParamName> {
     let typed = word.map(|w| w.text_range());
     read_list(ParamList::cast(list.clone()).as_ref())
         .params
@@ -215,7 +215,7 @@ fn written(list: &SyntaxNode, word: Option<&SyntaxToken>) -> Vec<ParamName> {
 /// The position of a parameter list, by the classification lowering uses;
 /// `None` for an atomic action whose kind is not known yet (fade or
 /// oscillation). A list mixing both is completed as a fade.
-fn position(
+pub(crate) fn position(
     analysis: &ProgramAnalysis,
     list: &SyntaxNode,
     names: &[ParamName],

@@ -48,6 +48,7 @@ mod inlay;
 mod item_syntax;
 mod lenses;
 mod line_index;
+mod links;
 mod navigation;
 mod output;
 mod program_view;
@@ -55,6 +56,7 @@ mod rename;
 mod selection;
 mod semantic_tokens;
 mod semantics;
+mod signature_help;
 mod symbols;
 mod track_check;
 mod util;
@@ -65,10 +67,12 @@ mod fixture;
 pub use format::format_text;
 pub use host::{AnalysisHost, Cancellable, Cancelled, Snapshot};
 pub use line_index::{LineIndex, PositionEncoding};
+pub use links::{DocumentLink, code_url};
 pub use mimic_analysis::{Decimal, Fix, Overrides, ParamFill};
 pub use mimic_syntax::Code;
 pub use output::ExportFormat;
 pub use program_view::ProgramView;
+pub use signature_help::{SignatureHelp, SignatureParameter};
 
 /// A file known to the [`AnalysisHost`]: a program, an expression file or a
 /// project file. Stable for the host's lifetime.
@@ -83,6 +87,9 @@ pub struct Settings {
     pub overrides: Overrides,
     /// Whether to show the times of actions as inlay hints (default true).
     pub inlay_hints: bool,
+    /// Where the documentation of the diagnostic codes is (`docsUrl`):
+    /// diagnostics link to [`code_url`] of it. None by default.
+    pub docs_url: Option<String>,
 }
 
 impl Default for Settings {
@@ -90,6 +97,7 @@ impl Default for Settings {
         Settings {
             overrides: Overrides::default(),
             inlay_hints: true,
+            docs_url: None,
         }
     }
 }

@@ -202,3 +202,67 @@ mod tests {
         );
     }
 }
+
+impl crate::Snapshot {
+    /// `workspace/symbol`: the definitions and `main` of `files` whose name
+    /// holds the characters of `query` in order, ignoring case (`bk`
+    /// finds `blink`; an empty query finds all), in the order of `files`
+    /// and then of the text; without their nested groups.
+    pub fn workspace_symbols(
+        &self,
+        files: &[crate::FileId],
+        query: &str,
+    ) -> crate::Cancellable<Vec<(crate::FileId, DocumentSymbol)>> {
+        let mut out = Vec::new();
+        for &file in files {
+            for mut symbol in self.document_symbols(file)? {
+                if fuzzy_match(query, &symbol.name) {
+                    symbol.children.clear();
+                    out.push((file, symbol));
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// Whether the characters of `query` appear in `name` in order, ignoring case.
+fn fuzzy_match(query: &str, name: &str) -> bool {
+    let mut name = name.chars().flat_map(char::to_lowercase);
+    query
+        .chars()
+        .flat_map(char::to_lowercase)
+        .all(|q| name.any(|c| c == q))
+}
+
+#[cfg(test)]
+mod workspace_tests {
+    use std::sync::Arc;
+
+    use crate::fixture::{Fixture, path};
+
+    #[test]
+    fn across_files_by_fuzzy_name() {
+        let mut f = Fixture::new(
+            "def blink { jaw <in=1, value=1>; }\ndef brow_up { brow <in=1, value=1>; }\nmain { blink; brow_up; }\n",
+        );
+        let other = f.host.set_file_text(
+            &path("other.mimic"),
+            Arc::from("defxpr smile \"smile.xpr\"\ndef Blank { jaw <in=1, value=0>; }\nmain { smile; Blank; }\n"),
+        );
+        let snap = f.snap();
+        let names = |query: &str| -> Vec<String> {
+            snap.workspace_symbols(&[f.file, other], query)
+                .unwrap()
+                .into_iter()
+                .map(|(file, s)| format!("{}:{}", f.name(file), s.name))
+                .collect()
+        };
+        assert_eq!(names("bk"), ["main.mimic:blink", "other.mimic:Blank"]);
+        assert_eq!(names("BRUP"), ["main.mimic:brow_up"]);
+        assert_eq!(names("").len(), 6);
+        assert!(names("zz").is_empty());
+        let all = snap.workspace_symbols(&[f.file], "").unwrap();
+        assert!(all.iter().all(|(_, s)| s.children.is_empty()));
+    }
+}

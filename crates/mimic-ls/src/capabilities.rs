@@ -52,6 +52,16 @@ pub fn capabilities(enc: Encoding) -> ServerCapabilities {
             trigger_characters: Some(vec!["<".into(), ",".into(), "=".into()]),
             ..CompletionOptions::default()
         }),
+        signature_help_provider: Some(SignatureHelpOptions {
+            trigger_characters: Some(vec!["<".into(), ",".into()]),
+            retrigger_characters: Some(vec!["=".into()]),
+            work_done_progress_options: WorkDoneProgressOptions::default(),
+        }),
+        document_link_provider: Some(DocumentLinkOptions {
+            resolve_provider: Some(false),
+            work_done_progress_options: WorkDoneProgressOptions::default(),
+        }),
+        workspace_symbol_provider: Some(OneOf::Left(true)),
         definition_provider: Some(OneOf::Left(true)),
         references_provider: Some(OneOf::Left(true)),
         document_highlight_provider: Some(OneOf::Left(true)),

@@ -3,7 +3,8 @@
 //!
 //! ```json
 //! { "mimic": { "profile": "arkit", "rate": 60, "tolerance": 1e-6, "maxSamples": 10000000,
-//!              "defines": { "blink": 0.15 }, "inlayHints": { "enable": true } } }
+//!              "defines": { "blink": 0.15 }, "inlayHints": { "enable": true },
+//!              "docsUrl": "https://example.org/mimic/diagnostics#{code}" } }
 //! ```
 //!
 //! The section is deserialised straight into [`mimic_ide::Settings`]: its
@@ -34,6 +35,7 @@ struct Section {
     #[serde(flatten)]
     overrides: Overrides,
     inlay_hints: Option<InlayHints>,
+    docs_url: Option<String>,
 }
 
 impl Section {
@@ -48,18 +50,20 @@ impl Section {
         Settings {
             overrides: self.overrides,
             inlay_hints,
+            docs_url: self.docs_url.filter(|u| !u.trim().is_empty()),
         }
     }
 }
 
 /// The keys the section may have.
-const KEYS: [&str; 6] = [
+const KEYS: [&str; 7] = [
     "profile",
     "rate",
     "tolerance",
     "maxSamples",
     "defines",
     "inlayHints",
+    "docsUrl",
 ];
 
 /// Reads settings; returns them and a warning per ignored value. `None`
@@ -113,7 +117,8 @@ mod tests {
     fn full_section() {
         let v = json!({"mimic": {"profile": "arkit", "rate": 29.97, "tolerance": 0.001,
                        "maxSamples": 500, "inlayHints": {"enable": false},
-                       "defines": {"blink": 0.15, "n": 2}}});
+                       "defines": {"blink": 0.15, "n": 2},
+                       "docsUrl": "https://example.org/codes/"}});
         let (c, w) = settings_from_json(&v).expect("section");
         assert!(w.is_empty(), "{w:?}");
         assert_eq!(
@@ -132,6 +137,7 @@ mod tests {
                     ..Overrides::default()
                 },
                 inlay_hints: false,
+                docs_url: Some("https://example.org/codes/".into()),
             }
         );
     }

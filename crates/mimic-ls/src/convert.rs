@@ -7,9 +7,11 @@
 //! past the end of the text to the end of the text, so no client input can
 //! produce an out-of-range offset.
 
+mod extras;
 mod features;
 mod semantic;
 
+pub use extras::*;
 pub use features::*;
 pub use semantic::{LEGEND_MODIFIERS, LEGEND_TYPES, legend, semantic_tokens};
 

@@ -108,10 +108,11 @@ async fn round(client: &Client, shared: &Shared) {
             if !current {
                 continue; // a newer change is pending; its round publishes
             }
-            let diags: Vec<_> = pending
+            let mut diags: Vec<_> = pending
                 .into_iter()
                 .map(|p: PendingDiagnostic| p.finish(&|f| world.uri_of(f)))
                 .collect();
+            convert::describe_codes(&mut diags, world.config.docs_url.as_deref());
             let dirty = world.dirty.remove(&item.uri);
             let before = world
                 .published

@@ -289,6 +289,68 @@ impl LanguageServer for Server {
         self.shared.changed.notify_one();
     }
 
+    async fn signature_help(&self, params: SignatureHelpParams) -> Result<Option<SignatureHelp>> {
+        let p = params.text_document_position_params;
+        let r = self.query("signatureHelp", &p.text_document.uri, move |cx| {
+            let h = cx.snap.signature_help(cx.file, cx.offset(p.position))?;
+            Ok(h.map(|h| convert::signature_help(&h)))
+        });
+        Ok(r.await?.flatten())
+    }
+
+    async fn document_link(&self, params: DocumentLinkParams) -> Result<Option<Vec<DocumentLink>>> {
+        let r = self.query("documentLink", &params.text_document.uri, |cx| {
+            let links = cx.snap.document_links(cx.file)?;
+            Ok(links
+                .iter()
+                .filter_map(|l| convert::document_link(&cx.rope, l, cx.enc))
+                .collect())
+        });
+        r.await
+    }
+
+    async fn symbol(
+        &self,
+        params: WorkspaceSymbolParams,
+    ) -> Result<Option<WorkspaceSymbolResponse>> {
+        // The open programs (the server knows no others).
+        let (snap, files, enc, open) = {
+            let world = self.shared.lock();
+            let files: Vec<_> = world
+                .docs
+                .iter()
+                .filter(|(_, d)| d.language == Language::Mimic)
+                .map(|(_, d)| d.file)
+                .collect();
+            (world.host.snapshot(), files, world.enc, world.open_ropes())
+        };
+        let query = params.query;
+        let found = crate::world::blocking(move || {
+            let mut texts = convert::Texts::new(&snap, open);
+            let mut out = Vec::new();
+            for (file, symbol) in snap.workspace_symbols(&files, &query)? {
+                let loc = FileLoc::new(&mut texts, file, symbol.full_range, enc)?;
+                out.push((symbol, loc));
+            }
+            Ok(out)
+        })
+        .await
+        .map_err(|e| e.into_rpc("workspace/symbol"))?;
+        let symbols = self.shared.with_uris(|uri_of| {
+            found
+                .into_iter()
+                .filter_map(|(symbol, loc)| {
+                    let location = loc.location(uri_of)?;
+                    let container = uri_to_path(&location.uri)
+                        .file_name()
+                        .map(|n| n.to_string_lossy().into_owned());
+                    Some(convert::workspace_symbol(&symbol, location, container))
+                })
+                .collect()
+        });
+        Ok(Some(WorkspaceSymbolResponse::Nested(symbols)))
+    }
+
     async fn hover(&self, params: HoverParams) -> Result<Option<Hover>> {
         let p = params.text_document_position_params;
         let r = self.query("hover", &p.text_document.uri, move |cx| {

@@ -3,7 +3,7 @@
 mod common;
 
 use common::fixtures::*;
-use common::{Client, server_binary};
+use common::{Client, file_uri, server_binary};
 use serde_json::{Value, json};
 
 #[test]
@@ -272,5 +272,107 @@ fn compile_exports_live_link_and_gltf() {
     assert_eq!(r["written"], out.display().to_string());
     let bytes = std::fs::read(&out).expect("written");
     assert!(bytes.starts_with(b"glTF"), "a binary .glb");
+    assert!(c.shutdown().success());
+}
+
+#[test]
+fn signature_help_links_workspace_symbols_and_code_links() {
+    let dir = project();
+    let mut c = Client::spawn(server_binary());
+    let caps = c.initialize(
+        false,
+        json!({ "mimic": { "profile": "", "docsUrl": "https://example.org/mimic/{code}.html" } }),
+    );
+    let caps = &caps["capabilities"];
+    assert_eq!(caps["workspaceSymbolProvider"], true, "{caps}");
+    assert_eq!(
+        caps["documentLinkProvider"]["resolveProvider"], false,
+        "{caps}"
+    );
+    assert!(
+        caps["signatureHelpProvider"]["triggerCharacters"]
+            .to_string()
+            .contains('<')
+    );
+
+    let text = "defxpr smile \"smile.xpr\"\ndef blink { eyelid_left <in=0.1,value=1>; }\nmain { smile; blink; jaw <in=1, value=0.5>; jaw <in=1, right, value=1>; }\n";
+    let uri = open_text(&mut c, dir.path(), "links.mimic", text);
+    let other = open_text(
+        &mut c,
+        dir.path(),
+        "other.mimic",
+        "def blank { jaw <in=1,value=0>; }\nmain { blank; }\n",
+    );
+
+    // The value of a fade's `< >`: the fade's parameters, `value=` active.
+    let col = text
+        .lines()
+        .nth(2)
+        .and_then(|l| l.find("0.5"))
+        .expect("0.5") as u32
+        + 1;
+    let help = c.call("textDocument/signatureHelp", at(&uri, (2, col)));
+    let signature = &help["signatures"][0];
+    let label = signature["label"].as_str().unwrap_or_default();
+    assert!(label.starts_with("jaw: a fade <"), "{help}");
+    let active = help["activeParameter"].as_u64().expect("active") as usize;
+    let offsets = &signature["parameters"][active]["label"];
+    let (a, b) = (
+        offsets[0].as_u64().unwrap_or(0) as usize,
+        offsets[1].as_u64().unwrap_or(0) as usize,
+    );
+    assert_eq!(&label[a..b], "value=", "{help}");
+    let outside = c.call("textDocument/signatureHelp", at(&uri, (2, 8)));
+    assert!(outside.is_null(), "{outside}");
+
+    // The `defxpr` file name links to the file beside the program.
+    let links = c.call(
+        "textDocument/documentLink",
+        json!({ "textDocument": { "uri": uri } }),
+    );
+    assert_eq!(
+        links[0]["range"]["start"],
+        json!({ "line": 0, "character": 14 }),
+        "{links}"
+    );
+    assert_eq!(
+        links[0]["target"],
+        file_uri(&dir.path().join("smile.xpr")),
+        "{links}"
+    );
+
+    // Symbols of every open program, by fuzzy name.
+    let found = c.call("workspace/symbol", json!({ "query": "bl" }));
+    let mut names: Vec<(String, String)> = found
+        .as_array()
+        .into_iter()
+        .flatten()
+        .map(|s| {
+            (
+                s["name"].as_str().unwrap_or_default().to_owned(),
+                s["location"]["uri"].as_str().unwrap_or_default().to_owned(),
+            )
+        })
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            ("blank".to_owned(), other.clone()),
+            ("blink".to_owned(), uri.clone())
+        ],
+        "{found}"
+    );
+
+    // Diagnostics link to the documentation of their code.
+    let diags = c.diagnostics(&uri, Some(1));
+    let right = diags
+        .iter()
+        .find(|d| d["code"] == "E0208")
+        .expect("E0208 on right");
+    assert_eq!(
+        right["codeDescription"]["href"], "https://example.org/mimic/E0208.html",
+        "{right}"
+    );
     assert!(c.shutdown().success());
 }

@@ -133,7 +133,10 @@ fn paper_table2_features() {
         .unwrap_or_default();
     assert_eq!(hold["documentation"]["kind"], "markdown", "{hold}");
     assert_eq!(hold["textEdit"]["newText"], "hold=", "{hold}");
-    assert_eq!(hold["textEdit"]["range"]["start"]["character"], col, "{hold}");
+    assert_eq!(
+        hold["textEdit"]["range"]["start"]["character"], col,
+        "{hold}"
+    );
     assert_eq!(hold["textEdit"]["range"]["end"]["character"], col, "{hold}");
 
     let compiled = c.call(

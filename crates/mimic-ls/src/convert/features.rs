@@ -342,7 +342,8 @@ pub fn highlight(rope: &Rope, h: &Highlight, enc: Encoding) -> lsp::DocumentHigh
     }
 }
 
-fn symbol_kind(k: SymbolKind) -> lsp::SymbolKind {
+/// The LSP kind of a symbol.
+pub fn symbol_kind(k: SymbolKind) -> lsp::SymbolKind {
     match k {
         SymbolKind::Main => lsp::SymbolKind::FUNCTION,
         SymbolKind::Macro => lsp::SymbolKind::FUNCTION,
