@@ -60,6 +60,7 @@ mod signature_help;
 mod symbols;
 mod track_check;
 mod util;
+mod xpr;
 
 #[cfg(test)]
 mod fixture;

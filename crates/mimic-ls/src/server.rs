@@ -353,8 +353,28 @@ impl LanguageServer for Server {
 
     async fn hover(&self, params: HoverParams) -> Result<Option<Hover>> {
         let p = params.text_document_position_params;
+        // An expression file's hover names the open programs that use it.
+        let (xpr, programs) = {
+            let world = self.shared.lock();
+            let xpr = world
+                .docs
+                .get(&p.text_document.uri)
+                .is_some_and(|d| d.language == Language::Xpr);
+            let programs: Vec<_> = world
+                .docs
+                .iter()
+                .filter(|(_, d)| xpr && d.language == Language::Mimic)
+                .map(|(_, d)| d.file)
+                .collect();
+            (xpr, programs)
+        };
         let r = self.query("hover", &p.text_document.uri, move |cx| {
-            let h = cx.snap.hover(cx.file, cx.offset(p.position))?;
+            let offset = cx.offset(p.position);
+            let h = if xpr {
+                cx.snap.xpr_hover(cx.file, offset, &programs)?
+            } else {
+                cx.snap.hover(cx.file, offset)?
+            };
             Ok(h.map(|h| convert::hover(&cx.rope, &h, cx.enc)))
         });
         Ok(r.await?.flatten())

@@ -266,6 +266,13 @@ fn open_xpr_document_gets_diagnostics() {
         !errors(&program).is_empty(),
         "the program sees the open xpr: {program:?}"
     );
+    // Hover on a line of the open `.xpr`: its level and the program using it.
+    let hover = c.call("textDocument/hover", at(&xpr, (0, 15)));
+    let md = hover["contents"]["value"].as_str().unwrap_or_default();
+    assert!(
+        md.contains("**level** `risorius_left` = 0.3") && md.contains("`paper-figure3.mimic` as"),
+        "{hover}"
+    );
     assert!(c.shutdown().success());
 }
 
