@@ -34,6 +34,8 @@
 
 mod api;
 mod assists;
+#[cfg(test)]
+mod assists_tests;
 mod completion;
 mod db;
 mod diagnostics;
@@ -46,6 +48,7 @@ mod inlay;
 mod item_syntax;
 mod lenses;
 mod line_index;
+mod links;
 mod navigation;
 mod output;
 mod program_view;
@@ -53,20 +56,24 @@ mod rename;
 mod selection;
 mod semantic_tokens;
 mod semantics;
+mod signature_help;
 mod symbols;
 mod track_check;
 mod util;
+mod xpr;
 
 #[cfg(test)]
 mod fixture;
 
 pub use host::{AnalysisHost, Cancellable, Cancelled, Snapshot};
 pub use line_index::{LineIndex, PositionEncoding};
+pub use links::{DocumentLink, code_url};
 pub use mimic_analysis::{Decimal, Fix, Overrides, ParamFill};
 pub use mimic_fmt::{FormatOptions, FormatSettings};
 pub use mimic_syntax::Code;
 pub use output::ExportFormat;
 pub use program_view::ProgramView;
+pub use signature_help::{SignatureHelp, SignatureParameter};
 
 /// A file known to the [`AnalysisHost`]: a program, an expression file or a
 /// project file. Stable for the host's lifetime.
@@ -81,6 +88,9 @@ pub struct Settings {
     pub overrides: Overrides,
     /// Whether to show the times of actions as inlay hints (default true).
     pub inlay_hints: bool,
+    /// Where the documentation of the diagnostic codes is (`docsUrl`):
+    /// diagnostics link to [`code_url`] of it. None by default.
+    pub docs_url: Option<String>,
 }
 
 impl Default for Settings {
@@ -88,6 +98,7 @@ impl Default for Settings {
         Settings {
             overrides: Overrides::default(),
             inlay_hints: true,
+            docs_url: None,
         }
     }
 }
@@ -239,6 +250,11 @@ pub struct CompletionItem {
     pub insert_text: String,
     /// Whether `insert_text` is an LSP snippet (`${1:x}` placeholders).
     pub is_snippet: bool,
+    /// What it is, in Markdown (a parameter's rules, a macro's text).
+    pub documentation: Option<String>,
+    /// The byte range `insert_text` replaces: the word being typed, or
+    /// the empty range at the cursor.
+    pub replace: (u32, u32),
 }
 
 /// A place to go to.
@@ -330,10 +346,8 @@ pub struct Fold {
 /// The kinds of code actions.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
 pub enum AssistKind {
-    /// Fixes a diagnostic.
+    /// Fixes a diagnostic (no refactoring is offered yet).
     QuickFix,
-    /// Changes the code without fixing anything.
-    Refactor,
 }
 
 /// A code action.
@@ -343,6 +357,9 @@ pub struct Assist {
     pub title: String,
     /// Quick fix or refactoring.
     pub kind: AssistKind,
+    /// Whether it is the preferred fix of its diagnostic (exactly one per
+    /// diagnostic: its first fix).
+    pub preferred: bool,
     /// The code of the diagnostic it fixes.
     pub diagnostic_code: Option<Code>,
     /// The edits.

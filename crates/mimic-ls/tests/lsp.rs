@@ -84,22 +84,29 @@ fn paper_table2_features() {
         .into_iter()
         .flatten()
         .filter_map(|l| l["command"]["command"].as_str())
+        .filter(|c| !c.is_empty())
         .collect();
-    assert!(commands.contains(&"mimic.compile"), "{lenses}");
-    // The lens's command runs as it is (its arguments carry the URI).
+    // Nine lenses: `main` and its eight groups.
+    assert_eq!(titles.len(), 9, "{lenses}");
+    // Only `main` runs a command: the preview; the lens's command runs as
+    // it is (its argument carries the URI).
+    assert_eq!(commands, ["mimic.preview"], "{lenses}");
     let lens = lenses
         .as_array()
         .into_iter()
         .flatten()
-        .find(|l| l["command"]["command"] == "mimic.compile")
+        .find(|l| l["command"]["command"] == "mimic.preview")
         .map(|l| l["command"].clone())
         .unwrap_or_default();
+    assert_eq!(lens["arguments"][0]["uri"], uri, "{lens}");
     let run = c.call(
         "workspace/executeCommand",
-        json!({ "command": "mimic.compile", "arguments": lens["arguments"] }),
+        json!({ "command": "mimic.preview", "arguments": lens["arguments"] }),
     );
     assert!(
-        run["text"].as_str().is_some_and(|t| t.contains("\"jaw\"")),
+        run["url"]
+            .as_str()
+            .is_some_and(|u| u.starts_with("http://127.0.0.1:")),
         "{run}"
     );
 
@@ -116,6 +123,21 @@ fn paper_table2_features() {
         .collect();
     assert!(labels.contains(&"hold"), "{labels:?}");
     assert!(!labels.contains(&"min"), "{labels:?}");
+    // Each item is documented and inserted by a textEdit at the cursor.
+    let hold = items
+        .as_array()
+        .into_iter()
+        .flatten()
+        .find(|i| i["label"] == "hold")
+        .cloned()
+        .unwrap_or_default();
+    assert_eq!(hold["documentation"]["kind"], "markdown", "{hold}");
+    assert_eq!(hold["textEdit"]["newText"], "hold=", "{hold}");
+    assert_eq!(
+        hold["textEdit"]["range"]["start"]["character"], col,
+        "{hold}"
+    );
+    assert_eq!(hold["textEdit"]["range"]["end"]["character"], col, "{hold}");
 
     let compiled = c.call(
         "workspace/executeCommand",
@@ -243,6 +265,13 @@ fn open_xpr_document_gets_diagnostics() {
     assert!(
         !errors(&program).is_empty(),
         "the program sees the open xpr: {program:?}"
+    );
+    // Hover on a line of the open `.xpr`: its level and the program using it.
+    let hover = c.call("textDocument/hover", at(&xpr, (0, 15)));
+    let md = hover["contents"]["value"].as_str().unwrap_or_default();
+    assert!(
+        md.contains("**level** `risorius_left` = 0.3") && md.contains("`paper-figure3.mimic` as"),
+        "{hover}"
     );
     assert!(c.shutdown().success());
 }

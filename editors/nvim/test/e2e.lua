@@ -8,7 +8,9 @@
 --   diagnostics   an error on the `broken` line with a code like E0123
 --   hover         on the first `[`: "parallel" and "0 s → 132 s";
 --                 on main's `{`: "sequence" and "0 s → 262 s"
---   code lens     at least one title containing "→"; vim.lsp.codelens
+--   code lens     at least one title containing "→", none on an action line,
+--                 and the one on `main` runs mimic.preview (the plugin's
+--                 handler of that command opens the preview); vim.lsp.codelens
 --                 shows the lenses, and every lens command the server
 --                 executes runs without error
 --   quick fix     in a project with profile "paper", `jwa` is an error; the
@@ -204,6 +206,15 @@ check('code lens titles with →', function()
     end
   end
   assert(#titles > 0, 'no code lens title contains →: ' .. vim.inspect(lenses))
+  local on_main = vim.tbl_filter(function(l)
+    return l.command and l.command.command == 'mimic.preview'
+  end, lenses)
+  assert(#on_main == 1, 'no lens runs mimic.preview: ' .. vim.inspect(lenses))
+  assert(vim.lsp.commands['mimic.preview'] ~= nil, 'the plugin handles no mimic.preview lens')
+  local action_line = find('eyelid_right <min=0.325')
+  for _, lens in ipairs(lenses) do
+    assert(lens.range.start.line ~= action_line, 'a lens on an action line: ' .. vim.inspect(lens))
+  end
   say('     ' .. titles[1])
 end)
 
@@ -300,7 +311,7 @@ local function wait_for(fn)
 end
 
 if clean then
-  -- The lens on `main` compiles: it needs the error-free program.
+  -- The lens on `main` opens the preview: it needs the error-free program.
   check('vim.lsp.codelens shows the lenses; their server commands run', function()
     vim.lsp.codelens.refresh({ bufnr = buf })
     local lenses

@@ -300,8 +300,15 @@ pub fn strip_snippet(s: &str) -> String {
     out
 }
 
-/// A completion item; snippets become plain text when the client lacks them.
-pub fn completion(c: &CompletionItem, snippets: bool) -> lsp::CompletionItem {
+/// A completion item; snippets become plain text when the client lacks
+/// them. The text goes in a `textEdit` replacing the word being typed, and
+/// the documentation is Markdown.
+pub fn completion(
+    rope: &Rope,
+    c: &CompletionItem,
+    snippets: bool,
+    enc: Encoding,
+) -> lsp::CompletionItem {
     let (insert_text, format) = if c.is_snippet && snippets {
         (c.insert_text.clone(), InsertTextFormat::SNIPPET)
     } else if c.is_snippet {
@@ -313,7 +320,16 @@ pub fn completion(c: &CompletionItem, snippets: bool) -> lsp::CompletionItem {
         label: c.label.clone(),
         kind: Some(completion_kind(c.kind)),
         detail: c.detail.clone(),
-        insert_text: Some(insert_text),
+        documentation: c.documentation.as_ref().map(|d| {
+            lsp::Documentation::MarkupContent(MarkupContent {
+                kind: MarkupKind::Markdown,
+                value: d.clone(),
+            })
+        }),
+        text_edit: Some(lsp::CompletionTextEdit::Edit(lsp::TextEdit {
+            range: range(rope, c.replace, enc),
+            new_text: insert_text,
+        })),
         insert_text_format: Some(format),
         ..lsp::CompletionItem::default()
     }
@@ -331,7 +347,8 @@ pub fn highlight(rope: &Rope, h: &Highlight, enc: Encoding) -> lsp::DocumentHigh
     }
 }
 
-fn symbol_kind(k: SymbolKind) -> lsp::SymbolKind {
+/// The LSP kind of a symbol.
+pub fn symbol_kind(k: SymbolKind) -> lsp::SymbolKind {
     match k {
         SymbolKind::Main => lsp::SymbolKind::FUNCTION,
         SymbolKind::Macro => lsp::SymbolKind::FUNCTION,
@@ -442,9 +459,8 @@ pub fn code_action(
         title: a.title.clone(),
         kind: Some(match a.kind {
             AssistKind::QuickFix => CodeActionKind::QUICKFIX,
-            AssistKind::Refactor => CodeActionKind::REFACTOR,
         }),
-        is_preferred: (a.kind == AssistKind::QuickFix && !diagnostics.is_empty()).then_some(true),
+        is_preferred: a.preferred.then_some(true),
         diagnostics: (!diagnostics.is_empty()).then_some(diagnostics),
         edit: Some(workspace_edit(edits, uri_of)),
         ..lsp::CodeAction::default()
