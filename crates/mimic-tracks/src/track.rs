@@ -63,8 +63,17 @@ pub(crate) fn compile_track(
     };
     let mut blend = IntervalBlend::new(info.rest);
     let (mut f, mut w) = (0, 0);
+    // The last frame of a skipped linear stretch, kept only if the
+    // breakpoint that ends the stretch will not show its end.
+    let mut stretch_end: Option<(Time, f64)> = None;
     for (i, &at) in points.iter().enumerate() {
         let (value, left) = sweep.at(at, true);
+        if let Some((t, end)) = stretch_end.take()
+            && hides_left_limit(value, left, options.tolerance)
+            && at != duration
+        {
+            out.push_inner(t, end)?;
+        }
         out.push_break(at, value, left)?;
         let Some(&next) = points.get(i + 1) else {
             break;
@@ -91,12 +100,21 @@ pub(crate) fn compile_track(
         blend.start(all, live, first);
         // A blend of linear pieces is linear, so its frames would all be
         // thinned away: skipping them leaves the output within the
-        // tolerance at every frame. Wave corners are kept.
+        // tolerance at every frame as long as thinning sees both ends of
+        // the stretch. Wave corners are kept; so is the last frame when no
+        // corner follows it and the breakpoint after it hides its left
+        // limit (see `hides_left_limit`).
         if skippable && live.iter().all(|&i| is_linear_around(&all[i], first)) {
             for &t in inner_waves {
                 let value = blend.at(all, live, t);
                 out.push_inner(t, value)?;
             }
+            stretch_end = match (inner_frames.last(), inner_waves.last()) {
+                (Some(&t), wave) if wave.is_none_or(|&w| w < t) => {
+                    Some((t, blend.at(all, live, t)))
+                }
+                _ => None,
+            };
             continue;
         }
         let (mut fi, mut wi) = (0, 0);
@@ -127,6 +145,14 @@ pub(crate) fn compile_track(
         pairs: thin(&out.samples, options.tolerance),
         clamped,
     })
+}
+
+/// Whether a breakpoint with this value and left limit keeps only its
+/// value: a jump no larger than the tolerance is one sample, so the end of
+/// the stretch before it is not among the samples thinning checks.
+pub(crate) fn hides_left_limit(value: f64, left: f64, tolerance: f64) -> bool {
+    let jump = (value - left).abs();
+    jump > 0.0 && jump <= tolerance.max(0.0)
 }
 
 /// How many of the sorted `instants` come before `end`, found by galloping

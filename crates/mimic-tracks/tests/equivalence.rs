@@ -41,11 +41,29 @@ fn direct(program: &ResolvedProgram, options: &Options) -> Result<Tracks, Tracks
         };
         let mut sweep = Sweep::new(&program.actions, &ids, info.rest);
         let mut samples = Vec::new();
+        // The last frame skipped since the last sample: the end of a
+        // linear stretch, which a small jump after it would hide.
+        let mut skipped: Option<(Time, f64)> = None;
         for (t, kind) in sample_instants(&actions, duration, &frames) {
             if kind == InstantKind::Frame && skippable && sweep.is_linear_at(t) {
+                skipped = Some((t, clamp(sweep.at(t, false).0) + 0.0));
                 continue;
             }
             let (value, left) = sweep.at(t, kind == InstantKind::Break);
+            if let Some((at, end)) = skipped.take() {
+                let jump = (value - left).abs();
+                if kind == InstantKind::Break
+                    && t != duration
+                    && jump > 0.0
+                    && jump <= options.tolerance.max(0.0)
+                {
+                    samples.push(Sample {
+                        time: at,
+                        value: end,
+                        fixed: false,
+                    });
+                }
+            }
             if !(value.is_finite() && left.is_finite()) {
                 return Err(TracksError::NotFinite {
                     parameter: name,
