@@ -136,7 +136,7 @@ impl Lowerer<'_> {
         let config = self.cx.config;
         let file = parse_expression_file(&text, &|name| config.is_parameter(name));
         if let Some(first) = file.diagnostics.first() {
-            let line = crate::LineIndex::new(&text).line(first.range.0);
+            let line = crate::LineIndex::new(&text).line_number(first.range.0);
             let mut d = Diagnostic::error(
                 Code::XprHasErrors,
                 at,

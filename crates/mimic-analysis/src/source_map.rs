@@ -61,8 +61,8 @@ pub struct SourceMap {
 /// The 1-based first and last lines (spec 8: LF ends a line) of `range`.
 pub fn lines_of(range: (u32, u32), lines: &LineIndex) -> (u32, u32) {
     (
-        lines.line(range.0),
-        lines.line(range.1.saturating_sub(1).max(range.0)),
+        lines.line_number(range.0),
+        lines.line_number(range.1.saturating_sub(1).max(range.0)),
     )
 }
 

@@ -12,8 +12,8 @@ use mimic_analysis::config::{Config, ConfigError, PROJECT_FILE};
 use mimic_analysis::{ExpressionFile, ExpressionLoader, parse_expression_file};
 use mimic_syntax::Parse;
 
-use crate::line_index::LineIndex;
 use crate::{FileId, Settings};
+use mimic_analysis::lines::LineIndex;
 
 /// Executed queries, recorded while enabled (for tests of incrementality).
 #[derive(Default)]
@@ -121,10 +121,10 @@ pub(crate) fn parse(db: &dyn salsa::Database, file: SourceFile) -> Parse {
     mimic_syntax::parse(&text_of(db, file))
 }
 
-/// The line index of any file.
+/// The line index of any file, with the editor's (LSP) line breaks.
 #[salsa::tracked(returns(clone))]
 pub(crate) fn line_index(db: &dyn salsa::Database, file: SourceFile) -> Arc<LineIndex> {
-    Arc::new(LineIndex::new(&text_of(db, file)))
+    Arc::new(LineIndex::lsp(&text_of(db, file)))
 }
 
 /// A project file read on its own.

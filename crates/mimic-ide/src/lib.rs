@@ -45,7 +45,6 @@ mod index;
 mod inlay;
 mod item_syntax;
 mod lenses;
-mod line_index;
 mod navigation;
 mod output;
 mod program_view;
@@ -62,7 +61,7 @@ mod fixture;
 
 pub use format::format_text;
 pub use host::{AnalysisHost, Cancellable, Cancelled, Snapshot};
-pub use line_index::{LineIndex, PositionEncoding};
+pub use mimic_analysis::lines::{LineBreaks, LineIndex, PositionEncoding};
 pub use mimic_analysis::{Decimal, Fix, Overrides, ParamFill};
 pub use mimic_syntax::Code;
 pub use output::ExportFormat;

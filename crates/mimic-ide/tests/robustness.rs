@@ -70,7 +70,11 @@ fn exercise(snap: &Snapshot, file: FileId, text: &str, offsets: &[u32]) {
     for (i, &raw) in offsets.iter().enumerate() {
         let offset = raw % (len + 8);
         let other = offsets[(i + 1) % offsets.len()] % (len + 8);
-        for enc in [PositionEncoding::Utf8, PositionEncoding::Utf16] {
+        for enc in [
+            PositionEncoding::Utf8,
+            PositionEncoding::Utf16,
+            PositionEncoding::Utf32,
+        ] {
             let (line, col) = index.position(offset, enc);
             let back = index.offset(line, col, enc).unwrap();
             assert!(boundary(text, back) && back <= len);

@@ -7,6 +7,7 @@
 
 use std::sync::Arc;
 
+use mimic_analysis::lines::PositionEncoding;
 use mimic_analysis::{AtomicAction, Curve, EntryKind, LineIndex, ResolvedProgram, Time};
 use mimic_ide::{Code, ProgramView};
 use mimic_tracks::curve::{Side, evaluate};
@@ -166,11 +167,7 @@ fn secs(t: Time) -> f64 {
 fn first_error(text: &str, code: &str, message: &str, offset: u32, count: usize) -> ProgramError {
     let lines = LineIndex::new(text);
     let offset = offset.min(text.len() as u32);
-    let (line, byte_col) = lines.line_col(offset);
-    let start = lines.line_start(line).unwrap_or(0) as usize;
-    let column = text
-        .get(start..start + byte_col as usize)
-        .map_or(byte_col, |s| s.chars().count() as u32);
+    let (line, column) = lines.position(offset, PositionEncoding::Utf32);
     ProgramError {
         line: line + 1,
         column: column + 1,
