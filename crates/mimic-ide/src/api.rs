@@ -18,9 +18,15 @@ impl Snapshot {
         self.with(file, || Arc::from(""), text_of)
     }
 
-    /// The line index of a file: UTF-8 and UTF-16 conversions.
+    /// The line index of a file with LSP line breaks (LF, CRLF, lone CR).
     pub fn line_index(&self, file: FileId) -> Cancellable<Arc<LineIndex>> {
-        self.with(file, || Arc::new(LineIndex::new("")), db::line_index)
+        self.with(file, || Arc::new(LineIndex::lsp("")), db::line_index)
+    }
+
+    /// Whether the file exists (an open document, or a file read from
+    /// disk that was there and UTF-8 when it was last read).
+    pub fn file_exists(&self, file: FileId) -> Cancellable<bool> {
+        self.with(file, || false, |db, f| f.text(db).is_some())
     }
 
     /// Diagnostics: a program's syntax, semantic and track problems; an

@@ -75,7 +75,7 @@ pub fn capabilities(enc: Encoding) -> ServerCapabilities {
             SemanticTokensOptions {
                 legend: convert::legend(),
                 range: Some(true),
-                full: Some(SemanticTokensFullOptions::Bool(true)),
+                full: Some(SemanticTokensFullOptions::Delta { delta: Some(true) }),
                 ..SemanticTokensOptions::default()
             },
         )),

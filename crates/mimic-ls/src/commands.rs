@@ -269,8 +269,11 @@ fn failure(
     let path = crate::documents::uri_to_path(&cx.uri);
     let mut lines = Vec::with_capacity(diags.len());
     let mut data = Vec::with_capacity(diags.len());
+    // `path:line:col` as `mimic check` prints it: spec 8 lines (LF only),
+    // columns in characters, both 1-based.
+    let spec_lines = mimic_ide::LineIndex::new(&cx.snap.file_text(cx.file)?);
     for d in diags {
-        let pos = convert::offset_to_position(&cx.rope, d.range.0, cx.enc);
+        let (line, col) = spec_lines.position(d.range.0, mimic_ide::PositionEncoding::Utf32);
         let sev = match d.severity {
             mimic_ide::Severity::Error => "error",
             mimic_ide::Severity::Warning => "warning",
@@ -279,13 +282,13 @@ fn failure(
         lines.push(format!(
             "{}:{}:{}: {sev}[{}]: {}",
             path.display(),
-            pos.line + 1,
-            pos.character + 1,
+            line + 1,
+            col + 1,
             d.code,
             d.message
         ));
-        let rope = cx.rope.clone();
-        let pending = convert::diagnostic(&rope, d, &mut cx.texts, cx.enc)?;
+        let index = cx.index.clone();
+        let pending = convert::diagnostic(&index, d, &mut cx.texts, cx.enc)?;
         data.push(serde_json::to_value(pending.diagnostic).unwrap_or(Value::Null));
     }
     let errors = diags

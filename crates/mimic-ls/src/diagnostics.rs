@@ -1,34 +1,42 @@
-//! Publishing diagnostics: one background task, debounced.
+//! Publishing diagnostics: one background task.
 //!
 //! Every change marks documents dirty and signals [`Shared::changed`]. The
-//! task waits until no change came for [`DEBOUNCE`], takes a snapshot with the
-//! versions of the open documents, computes all their diagnostics on a
-//! blocking thread and publishes those of dirty documents (and of any whose
-//! diagnostics changed, as an edit in a `.xpr` file changes the program's).
-//! A round cancelled by a newer change is dropped (that change signalled a
-//! new round); a result for a version that is no longer current is dropped
-//! too. Only this task publishes, so publications never overtake each other.
+//! task waits until no change came for [`DEBOUNCE`], then runs a round on a
+//! blocking thread: it applies the queued changes to the host
+//! ([`Shared::sync`]: the parse), takes a snapshot with the versions of the
+//! open documents, and computes all their diagnostics. If a change arrives
+//! while a round runs, the task applies it at once (on another blocking
+//! thread), which cancels the round's queries (salsa's cancellation), and
+//! starts a new round on the new text: a burst of keystrokes analyses only
+//! the last text. Diagnostics of dirty documents are published (and of any
+//! whose diagnostics changed, as an edit in a `.xpr` file changes the
+//! program's); a result for a version that is no longer current is
+//! dropped. Only this task publishes, so publications never overtake each
+//! other.
 
+use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 use std::time::Duration;
 
-use mimic_ide::FileId;
-use ropey::Rope;
+use mimic_ide::{Cancellable, FileId, LineIndex};
 use tower_lsp_server::Client;
 use tower_lsp_server::ls_types::{MessageType, Uri};
 
 use crate::convert::{self, PendingDiagnostic, Texts};
-use crate::world::{QueryError, Shared, blocking};
+use crate::world::{Shared, panic_message};
 
-/// How long the text must be still before diagnostics are computed.
-pub const DEBOUNCE: Duration = Duration::from_millis(5);
+/// How long the text must be still before diagnostics are computed: long
+/// enough to take the changes of one message burst together.
+pub const DEBOUNCE: Duration = Duration::from_millis(1);
 
 struct Item {
     uri: Uri,
     file: FileId,
     version: Option<i32>,
-    rope: Option<Rope>,
+    index: Option<Arc<LineIndex>>,
 }
+
+type Round = Vec<(Item, Vec<PendingDiagnostic>)>;
 
 /// Runs forever: publishes diagnostics after changes.
 pub async fn run(client: Client, shared: Arc<Shared>) {
@@ -38,57 +46,94 @@ pub async fn run(client: Client, shared: Arc<Shared>) {
             .await
             .is_ok()
         {}
-        round(&client, &shared).await;
+        loop {
+            let s = shared.clone();
+            let mut task = tokio::task::spawn_blocking(move || {
+                catch_unwind(AssertUnwindSafe(|| compute(&s))).map_err(|p| panic_message(&*p))
+            });
+            let newer = tokio::select! {
+                done = &mut task => {
+                    finish(&client, &shared, done).await;
+                    false
+                }
+                () = shared.changed.notified() => true,
+            };
+            if !newer {
+                break;
+            }
+            // Apply the newer change now: this cancels the running round.
+            let s = shared.clone();
+            let _ = tokio::task::spawn_blocking(move || drop(s.sync())).await;
+            // The round ends soon (cancelled, or done: only current versions
+            // are published); then the next round runs on the new text.
+            finish(&client, &shared, task.await).await;
+        }
     }
 }
 
-async fn round(client: &Client, shared: &Shared) {
-    let (snap, items, enc, open) = {
-        let world = shared.lock();
-        let mut items: Vec<Item> = world
-            .docs
+/// The diagnostics of every open document and of the expression files read
+/// from disk, on a snapshot with every change applied. Blocking.
+fn compute(shared: &Shared) -> Cancellable<Round> {
+    let (snap, mut items, disk) = {
+        let analysis = shared.sync();
+        let items: Vec<Item> = analysis
+            .open
             .iter()
-            .map(|(uri, d)| Item {
+            .map(|(uri, a)| Item {
                 uri: uri.clone(),
-                file: d.file,
-                version: Some(d.version),
-                rope: Some(d.rope.clone()),
+                file: a.file,
+                version: Some(a.version),
+                index: Some(a.index.clone()),
             })
             .collect();
-        items.extend(world.disk_xprs().into_iter().map(|(uri, file)| Item {
-            uri,
-            file,
-            version: None,
-            rope: None,
-        }));
-        (world.host.snapshot(), items, world.enc, world.open_ropes())
+        (analysis.host.snapshot(), items, analysis.disk_xprs())
     };
-    let computed = blocking(move || {
-        let mut texts = Texts::new(&snap, open);
-        let mut out = Vec::with_capacity(items.len());
-        for item in items {
-            let rope = match &item.rope {
-                Some(r) => r.clone(),
-                None => texts.rope(item.file)?,
-            };
-            let mut list = Vec::new();
-            for d in snap.diagnostics(item.file)? {
-                list.push(convert::diagnostic(&rope, &d, &mut texts, enc)?);
-            }
-            out.push((item, list));
+    for (file, path) in disk {
+        if snap.file_exists(file)?
+            && let Some(uri) = Uri::from_file_path(&path)
+        {
+            items.push(Item {
+                uri,
+                file,
+                version: None,
+                index: None,
+            });
         }
-        Ok(out)
-    })
-    .await;
-    let computed = match computed {
-        Ok(c) => c,
-        Err(QueryError::Cancelled) => {
-            // A newer change cancelled this round and signalled the next one.
-            shared.changed.notify_one();
+    }
+    let mut texts = Texts::new(&snap, None);
+    let enc = shared.lock().enc;
+    let mut out = Vec::with_capacity(items.len());
+    for item in items {
+        let index = match &item.index {
+            Some(i) => i.clone(),
+            None => texts.index(item.file)?,
+        };
+        let mut list = Vec::new();
+        for d in snap.diagnostics(item.file)? {
+            list.push(convert::diagnostic(&index, &d, &mut texts, enc)?);
+        }
+        out.push((item, list));
+    }
+    Ok(out)
+}
+
+/// Publishes a round's result (what is still current).
+async fn finish(
+    client: &Client,
+    shared: &Shared,
+    joined: Result<Result<Cancellable<Round>, String>, tokio::task::JoinError>,
+) {
+    let computed = match joined {
+        Ok(Ok(Ok(c))) => c,
+        // Cancelled by a newer change, whose round publishes.
+        Ok(Ok(Err(_cancelled))) => return,
+        Ok(Err(msg)) => {
+            let text = format!("mimic-ls: diagnostics failed (panic: {msg})");
+            client.log_message(MessageType::ERROR, text).await;
             return;
         }
-        Err(QueryError::Panic(msg)) => {
-            let text = format!("mimic-ls: diagnostics failed (panic: {msg})");
+        Err(e) => {
+            let text = format!("mimic-ls: diagnostics failed: {e}");
             client.log_message(MessageType::ERROR, text).await;
             return;
         }
@@ -102,7 +147,7 @@ async fn round(client: &Client, shared: &Shared) {
         }
         for (item, pending) in computed {
             let current = match item.version {
-                Some(v) => world.docs.get(&item.uri).map(|d| d.version) == Some(v),
+                Some(v) => world.is_current(&item.uri, v),
                 None => world.docs.get(&item.uri).is_none(),
             };
             if !current {
@@ -110,7 +155,7 @@ async fn round(client: &Client, shared: &Shared) {
             }
             let diags: Vec<_> = pending
                 .into_iter()
-                .map(|p: PendingDiagnostic| p.finish(&|f| world.uri_of(f)))
+                .map(|p: PendingDiagnostic| p.finish(&|f| shared.uri_of(f)))
                 .collect();
             let dirty = world.dirty.remove(&item.uri);
             let before = world

@@ -1,11 +1,11 @@
-//! Open documents: a rope per document, edited incrementally.
+//! Open documents: the text of each, edited in place, with its line index
+//! (LSP line breaks) edited along.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use mimic_ide::FileId;
-use ropey::Rope;
+use mimic_ide::LineIndex;
 use tower_lsp_server::ls_types::{TextDocumentContentChangeEvent, Uri};
 
 use crate::convert::{self, Encoding};
@@ -38,37 +38,45 @@ impl Language {
 pub struct Document {
     /// The path the analysis knows the document by.
     pub path: PathBuf,
-    /// The host's id of that path.
-    pub file: FileId,
     /// The client's version of the text.
     pub version: i32,
     /// The text.
-    pub rope: Rope,
+    pub text: String,
+    /// Its line index. Shared with the analysis side until the next edit,
+    /// which copies it only if the analysis still holds it.
+    pub index: Arc<LineIndex>,
     /// What kind of file it is.
     pub language: Language,
 }
 
 impl Document {
-    /// The text as a shared string, for the analysis host.
-    pub fn text(&self) -> Arc<str> {
-        Arc::from(self.rope.to_string())
+    /// A document of `text`.
+    pub fn new(path: PathBuf, version: i32, text: String, language: Language) -> Document {
+        Document {
+            path,
+            version,
+            index: Arc::new(LineIndex::lsp(&text)),
+            text,
+            language,
+        }
     }
 
     /// Applies the changes of one `didChange`, in order. A change without a
-    /// range replaces the whole text.
+    /// range replaces the whole text. The text is edited in place and the
+    /// line index re-reads only the lines around each change.
     pub fn apply(&mut self, changes: &[TextDocumentContentChangeEvent], enc: Encoding) {
         for change in changes {
             match change.range {
                 Some(r) => {
-                    let chars = convert::char_range(&self.rope, r, enc);
-                    if !chars.is_empty() {
-                        self.rope.remove(chars.clone());
-                    }
-                    if !change.text.is_empty() {
-                        self.rope.insert(chars.start, &change.text);
-                    }
+                    let (a, b) = convert::offset_range(&self.index, r, enc);
+                    self.text
+                        .replace_range(a as usize..b as usize, &change.text);
+                    Arc::make_mut(&mut self.index).edit((a, b), &self.text);
                 }
-                None => self.rope = Rope::from_str(&change.text),
+                None => {
+                    self.text.clone_from(&change.text);
+                    self.index = Arc::new(LineIndex::lsp(&self.text));
+                }
             }
         }
     }
@@ -132,11 +140,6 @@ impl Documents {
         Ok(doc)
     }
 
-    /// The open document of the host's `file`, with its URI.
-    pub fn by_file(&self, file: FileId) -> Option<(&Uri, &Document)> {
-        self.docs.iter().find(|(_, d)| d.file == file)
-    }
-
     /// All open documents.
     pub fn iter(&self) -> impl Iterator<Item = (&Uri, &Document)> {
         self.docs.iter()
@@ -167,13 +170,18 @@ mod tests {
     }
 
     fn doc(text: &str) -> Document {
-        Document {
-            path: PathBuf::from("/t.mimic"),
-            file: FileId(0),
-            version: 0,
-            rope: Rope::from_str(text),
-            language: Language::Mimic,
-        }
+        Document::new(
+            PathBuf::from("/t.mimic"),
+            0,
+            text.to_owned(),
+            Language::Mimic,
+        )
+    }
+
+    /// The document's text, checking that its index is the text's.
+    fn text(d: &Document) -> String {
+        assert_eq!(*d.index, LineIndex::lsp(&d.text));
+        d.text.clone()
     }
 
     #[test]
@@ -183,7 +191,7 @@ mod tests {
             &[change(1, 2, 1, 5, "eyelid"), change(1, 8, 1, 8, " <left>")],
             Encoding::Utf16,
         );
-        assert_eq!(d.rope.to_string(), "main {\n  eyelid <left>;\n}\n");
+        assert_eq!(text(&d), "main {\n  eyelid <left>;\n}\n");
     }
 
     #[test]
@@ -191,21 +199,21 @@ mod tests {
         let mut d = doc("// 😀 é\r\nmain { jaw; }\r\n");
         // After "// 😀 " (UTF-16: 2 + 1 + 2 + 1 = 6 units), replace "é".
         d.apply(&[change(0, 6, 0, 7, "e")], Encoding::Utf16);
-        assert_eq!(d.rope.to_string(), "// 😀 e\r\nmain { jaw; }\r\n");
+        assert_eq!(text(&d), "// 😀 e\r\nmain { jaw; }\r\n");
         d.apply(&[change(1, 7, 1, 10, "lid")], Encoding::Utf16);
-        assert_eq!(d.rope.to_string(), "// 😀 e\r\nmain { lid; }\r\n");
+        assert_eq!(text(&d), "// 😀 e\r\nmain { lid; }\r\n");
         // UTF-8 columns: "// 😀 " is 3 + 4 + 1 = 8 bytes.
         d.apply(&[change(0, 8, 0, 9, "x")], Encoding::Utf8);
-        assert_eq!(d.rope.to_string(), "// 😀 x\r\nmain { lid; }\r\n");
+        assert_eq!(text(&d), "// 😀 x\r\nmain { lid; }\r\n");
     }
 
     #[test]
     fn out_of_range_edits_clamp() {
         let mut d = doc("ab\ncd");
         d.apply(&[change(0, 99, 7, 3, "!")], Encoding::Utf16);
-        assert_eq!(d.rope.to_string(), "ab!");
+        assert_eq!(text(&d), "ab!");
         d.apply(&[change(3, 0, 3, 0, "?")], Encoding::Utf8);
-        assert_eq!(d.rope.to_string(), "ab!?");
+        assert_eq!(text(&d), "ab!?");
     }
 
     #[test]
@@ -227,10 +235,7 @@ mod tests {
             .map(|_| ())
             .map_err(|e| e.0);
         assert_eq!(err, Err(ChangeError::Version { have: 1, got: 1 }));
-        assert_eq!(
-            docs.get(&uri).map(|d| d.rope.to_string()),
-            Some("y".to_owned())
-        );
+        assert_eq!(docs.get(&uri).map(text), Some("y".to_owned()));
     }
 
     #[test]

@@ -7,6 +7,7 @@
 //! queries ([`world`]), debounced diagnostics ([`diagnostics`]), commands
 //! ([`commands`]) and the `LanguageServer` glue ([`server`]).
 
+pub mod cache;
 pub mod capabilities;
 pub mod commands;
 pub mod config;

@@ -224,16 +224,20 @@ async fn updates(client: Client, shared: Arc<Shared>, preview: Arc<Preview>) {
 }
 
 /// Analyses the document's open text and publishes the result.
-async fn rebuild(client: &Client, shared: &Shared, preview: &Preview) {
-    let (snap, file) = {
-        let world = shared.lock();
-        let Some(doc) = world.docs.get(&preview.uri) else {
-            return; // closed: the page keeps what it shows
+async fn rebuild(client: &Client, shared: &Arc<Shared>, preview: &Preview) {
+    let uri = preview.uri.clone();
+    let shared = shared.clone();
+    let built = blocking(move || {
+        let Some((snap, applied, _)) = shared.snapshot_of(&uri) else {
+            return Ok(None); // closed: the page keeps what it shows
         };
-        (world.host.snapshot(), doc.file)
-    };
-    match blocking(move || Ok(mimic_preview::build(&snap.program_view(file)?))).await {
-        Ok(build) => preview.server.publish(build),
+        Ok(Some(mimic_preview::build(
+            &snap.program_view(applied.file)?,
+        )))
+    });
+    match built.await {
+        Ok(Some(build)) => preview.server.publish(build),
+        Ok(None) => {}
         // A newer change cancelled it and notified again.
         Err(QueryError::Cancelled) => preview.changed.notify_one(),
         Err(QueryError::Panic(msg)) => {
@@ -260,7 +264,7 @@ async fn reveals(
             let Some(doc) = world.docs.get(&preview.uri) else {
                 continue;
             };
-            convert::range(&doc.rope, range, world.enc)
+            convert::range(&doc.index, range, world.enc)
         };
         let params = ShowDocumentParams {
             uri: preview.uri.clone(),
@@ -288,7 +292,7 @@ pub fn cursor(shared: &Shared, params: TextDocumentPositionParams) {
         let Some(doc) = world.docs.get(&uri) else {
             return;
         };
-        convert::position_to_offset(&doc.rope, params.position, world.enc)
+        convert::position_to_offset(&doc.index, params.position, world.enc)
     };
     preview.server.cursor(offset);
 }

@@ -13,7 +13,7 @@ use crate::commands::{self, Command, Outcome};
 use crate::config::settings_from_json;
 use crate::convert::{self, Encoding, FileLoc};
 use crate::documents::{Document, Language, uri_to_path};
-use crate::world::{Ctx, QueryError, Shared};
+use crate::world::{Ctx, HostOp, QueryError, Shared};
 use mimic_ide::Settings;
 
 /// The language server.
@@ -60,6 +60,23 @@ impl Server {
         crate::preview::cursor(&self.shared, params);
     }
 
+    /// The document's semantic tokens, from the cache when the host has not
+    /// changed since they were computed.
+    async fn tokens(&self, what: &str, uri: &Uri) -> Result<Option<crate::cache::Tokens>> {
+        let shared = self.shared.clone();
+        self.query(what, uri, move |cx| {
+            if let Some(t) = shared.cache.tokens(&cx.uri)
+                && t.revision == cx.revision
+            {
+                return Ok(t);
+            }
+            let tokens = cx.snap.semantic_tokens(cx.file)?;
+            let data = convert::semantic_tokens(&cx.index, tokens, cx.enc, None);
+            Ok(shared.cache.store_tokens(&cx.uri, cx.revision, data))
+        })
+        .await
+    }
+
     async fn log(&self, typ: MessageType, text: String) {
         self.client.log_message(typ, text).await;
     }
@@ -68,7 +85,7 @@ impl Server {
     async fn apply_config(&self, config: Settings, warnings: Vec<String>) {
         let caps = {
             let mut world = self.shared.lock();
-            world.host.set_settings(config.clone());
+            world.queue(HostOp::Settings(config.clone()));
             world.config = config;
             world.mark_all_dirty();
             world.caps
@@ -151,7 +168,7 @@ impl LanguageServer for Server {
             world.caps = caps;
             world.settings_given = config.is_some();
             if let Some((c, _)) = &config {
-                world.host.set_settings(c.clone());
+                world.queue(HostOp::Settings(c.clone()));
                 world.config = c.clone();
             }
         }
@@ -198,45 +215,36 @@ impl LanguageServer for Server {
         let doc = params.text_document;
         let path = uri_to_path(&doc.uri);
         {
-            let mut world = self.shared.lock();
-            let rope = ropey::Rope::from_str(&doc.text);
-            let file = world.host.set_file_text(&path, Arc::from(doc.text));
             let language = Language::detect(&doc.language_id, &path);
-            world.docs.open(
-                doc.uri.clone(),
-                Document {
-                    path,
-                    file,
-                    version: doc.version,
-                    rope,
-                    language,
-                },
-            );
+            let document = Document::new(path, doc.version, doc.text, language);
+            let mut world = self.shared.lock();
+            world.docs.open(doc.uri.clone(), document);
             world.closed.remove(&doc.uri);
-            world.dirty.insert(doc.uri);
+            world.text_changed(&doc.uri);
         }
+        self.shared.cache.forget(&doc.uri);
         self.shared.changed.notify_one();
     }
 
     async fn did_change(&self, params: DidChangeTextDocumentParams) {
         let uri = params.text_document.uri;
         let version = params.text_document.version;
-        // Applied under the lock, before any `.await`: changes keep their order.
+        // Applied to the document under the lock, before any `.await`, so
+        // changes keep their order; the host gets the text in `Shared::sync`,
+        // on a blocking thread.
         let problem = {
             let mut guard = self.shared.lock();
             let world = &mut *guard;
-            let (doc, problem) =
+            let (applied, problem) =
                 match world
                     .docs
                     .change(&uri, version, &params.content_changes, world.enc)
                 {
-                    Ok(doc) => (Some(doc), None),
-                    Err((e, doc)) => (doc, Some(e)),
+                    Ok(_) => (true, None),
+                    Err((e, doc)) => (doc.is_some(), Some(e)),
                 };
-            if let Some(doc) = doc {
-                let (path, text) = (doc.path.clone(), doc.text());
-                world.host.set_file_text(&path, text);
-                world.dirty.insert(uri.clone());
+            if applied {
+                world.text_changed(&uri);
             }
             problem
         };
@@ -256,12 +264,13 @@ impl LanguageServer for Server {
         {
             let mut world = self.shared.lock();
             if let Some(doc) = world.docs.close(&uri) {
-                world.host.close_file(&doc.path);
+                world.queue(HostOp::Close(uri.clone(), doc.path));
             }
             world.dirty.remove(&uri);
-            world.closed.insert(uri);
+            world.closed.insert(uri.clone());
             world.mark_all_dirty();
         }
+        self.shared.cache.forget(&uri);
         self.shared.changed.notify_one();
     }
 
@@ -278,12 +287,11 @@ impl LanguageServer for Server {
 
     async fn did_change_watched_files(&self, params: DidChangeWatchedFilesParams) {
         {
+            // The host ignores open files (the editor's text wins) and files
+            // no program reads.
+            let paths = params.changes.iter().map(|c| uri_to_path(&c.uri)).collect();
             let mut world = self.shared.lock();
-            for change in params.changes {
-                // The host ignores open files (the editor's text wins) and
-                // files no program reads.
-                world.host.file_changed_on_disk(&uri_to_path(&change.uri));
-            }
+            world.queue(HostOp::Disk(paths));
             world.mark_all_dirty();
         }
         self.shared.changed.notify_one();
@@ -293,20 +301,30 @@ impl LanguageServer for Server {
         let p = params.text_document_position_params;
         let r = self.query("hover", &p.text_document.uri, move |cx| {
             let h = cx.snap.hover(cx.file, cx.offset(p.position))?;
-            Ok(h.map(|h| convert::hover(&cx.rope, &h, cx.enc)))
+            Ok(h.map(|h| convert::hover(&cx.index, &h, cx.enc)))
         });
         Ok(r.await?.flatten())
     }
 
     async fn code_lens(&self, params: CodeLensParams) -> Result<Option<Vec<CodeLens>>> {
-        self.query("codeLens", &params.text_document.uri, |cx| {
+        let shared = self.shared.clone();
+        let r = self.query("codeLens", &params.text_document.uri, move |cx| {
+            if let Some(lenses) = shared.cache.lenses(&cx.uri, cx.revision) {
+                return Ok(lenses);
+            }
             let lenses = cx.snap.code_lenses(cx.file)?;
-            Ok(lenses
-                .iter()
-                .map(|l| convert::code_lens(&cx.rope, l, &cx.uri, cx.enc))
-                .collect())
-        })
-        .await
+            let lenses: Arc<Vec<CodeLens>> = Arc::new(
+                lenses
+                    .iter()
+                    .map(|l| convert::code_lens(&cx.index, l, &cx.uri, cx.enc))
+                    .collect(),
+            );
+            shared
+                .cache
+                .store_lenses(&cx.uri, cx.revision, lenses.clone());
+            Ok(lenses)
+        });
+        Ok(r.await?.map(Arc::unwrap_or_clone))
     }
 
     async fn inlay_hint(&self, params: InlayHintParams) -> Result<Option<Vec<InlayHint>>> {
@@ -317,10 +335,10 @@ impl LanguageServer for Server {
             }
             let hints = cx
                 .snap
-                .inlay_hints(cx.file, convert::offset_range(&cx.rope, range, cx.enc))?;
+                .inlay_hints(cx.file, convert::offset_range(&cx.index, range, cx.enc))?;
             Ok(hints
                 .iter()
-                .map(|h| convert::inlay_hint(&cx.rope, h, cx.enc))
+                .map(|h| convert::inlay_hint(&cx.index, h, cx.enc))
                 .collect())
         })
         .await
@@ -330,15 +348,38 @@ impl LanguageServer for Server {
         &self,
         params: SemanticTokensParams,
     ) -> Result<Option<SemanticTokensResult>> {
-        let r = self.query("semanticTokens/full", &params.text_document.uri, |cx| {
-            let tokens = cx.snap.semantic_tokens(cx.file)?;
-            Ok(convert::semantic_tokens(&cx.rope, tokens, cx.enc, None))
-        });
-        Ok(r.await?.map(|data| {
+        let r = self.tokens("semanticTokens/full", &params.text_document.uri);
+        Ok(r.await?.map(|t| {
             SemanticTokensResult::Tokens(SemanticTokens {
-                result_id: None,
-                data,
+                result_id: Some(t.result_id),
+                data: Arc::unwrap_or_clone(t.data),
             })
+        }))
+    }
+
+    async fn semantic_tokens_full_delta(
+        &self,
+        params: SemanticTokensDeltaParams,
+    ) -> Result<Option<SemanticTokensFullDeltaResult>> {
+        let uri = params.text_document.uri;
+        let before = self
+            .shared
+            .cache
+            .tokens(&uri)
+            .filter(|t| t.result_id == params.previous_result_id);
+        let Some(now) = self.tokens("semanticTokens/full/delta", &uri).await? else {
+            return Ok(None);
+        };
+        Ok(Some(match before {
+            Some(before) => SemanticTokensFullDeltaResult::TokensDelta(SemanticTokensDelta {
+                result_id: Some(now.result_id),
+                edits: convert::tokens_delta(&before.data, &now.data),
+            }),
+            // Not what the client has: everything.
+            None => SemanticTokensFullDeltaResult::Tokens(SemanticTokens {
+                result_id: Some(now.result_id),
+                data: Arc::unwrap_or_clone(now.data),
+            }),
         }))
     }
 
@@ -351,10 +392,10 @@ impl LanguageServer for Server {
             "semanticTokens/range",
             &params.text_document.uri,
             move |cx| {
-                let tokens = cx.snap.semantic_tokens(cx.file)?;
-                let within = convert::offset_range(&cx.rope, range, cx.enc);
+                let within = convert::offset_range(&cx.index, range, cx.enc);
+                let tokens = cx.snap.semantic_tokens_in(cx.file, within)?;
                 Ok(convert::semantic_tokens(
-                    &cx.rope,
+                    &cx.index,
                     tokens,
                     cx.enc,
                     Some(within),
@@ -427,7 +468,7 @@ impl LanguageServer for Server {
                 .document_highlights(cx.file, cx.offset(p.position))?;
             Ok(hs
                 .iter()
-                .map(|h| convert::highlight(&cx.rope, h, cx.enc))
+                .map(|h| convert::highlight(&cx.index, h, cx.enc))
                 .collect())
         })
         .await
@@ -441,7 +482,7 @@ impl LanguageServer for Server {
             let answer = cx
                 .snap
                 .prepare_rename(cx.file, cx.offset(params.position))?;
-            Ok(answer.map(|r| convert::range(&cx.rope, r, cx.enc)))
+            Ok(answer.map(|r| convert::range(&cx.index, r, cx.enc)))
         });
         match r.await? {
             None => Ok(None),
@@ -476,7 +517,7 @@ impl LanguageServer for Server {
             let syms = cx.snap.document_symbols(cx.file)?;
             Ok(syms
                 .iter()
-                .map(|s| convert::document_symbol(&cx.rope, s, cx.enc))
+                .map(|s| convert::document_symbol(&cx.index, s, cx.enc))
                 .collect())
         });
         Ok(r.await?.map(DocumentSymbolResponse::Nested))
@@ -485,9 +526,10 @@ impl LanguageServer for Server {
     async fn folding_range(&self, params: FoldingRangeParams) -> Result<Option<Vec<FoldingRange>>> {
         self.query("foldingRange", &params.text_document.uri, |cx| {
             let folds = cx.snap.folding_ranges(cx.file)?;
+            let text = cx.snap.file_text(cx.file)?;
             Ok(folds
                 .iter()
-                .filter_map(|f| convert::folding_range(&cx.rope, f, cx.enc))
+                .filter_map(|f| convert::folding_range(&cx.index, &text, f, cx.enc))
                 .collect())
         })
         .await
@@ -505,7 +547,12 @@ impl LanguageServer for Server {
                 .iter()
                 .enumerate()
                 .map(|(i, p)| {
-                    convert::selection_range(&cx.rope, ranges.get(i).map_or(&[], |v| v), *p, cx.enc)
+                    convert::selection_range(
+                        &cx.index,
+                        ranges.get(i).map_or(&[], |v| v),
+                        *p,
+                        cx.enc,
+                    )
                 })
                 .collect())
         })
@@ -517,7 +564,7 @@ impl LanguageServer for Server {
             let edits = cx.snap.format(cx.file)?;
             Ok(edits.map(|es| {
                 es.iter()
-                    .map(|e| convert::text_edit(&cx.rope, e, cx.enc))
+                    .map(|e| convert::text_edit(&cx.index, e, cx.enc))
                     .collect()
             }))
         });
@@ -532,10 +579,10 @@ impl LanguageServer for Server {
         let r = self.query("rangeFormatting", &params.text_document.uri, move |cx| {
             let edits = cx
                 .snap
-                .format_range(cx.file, convert::offset_range(&cx.rope, range, cx.enc))?;
+                .format_range(cx.file, convert::offset_range(&cx.index, range, cx.enc))?;
             Ok(edits.map(|es| {
                 es.iter()
-                    .map(|e| convert::text_edit(&cx.rope, e, cx.enc))
+                    .map(|e| convert::text_edit(&cx.index, e, cx.enc))
                     .collect()
             }))
         });
@@ -547,7 +594,7 @@ impl LanguageServer for Server {
         let r = self.query("codeAction", &params.text_document.uri, move |cx| {
             let assists = cx
                 .snap
-                .code_actions(cx.file, convert::offset_range(&cx.rope, range, cx.enc))?;
+                .code_actions(cx.file, convert::offset_range(&cx.index, range, cx.enc))?;
             let mut out = Vec::with_capacity(assists.len());
             for a in assists {
                 let edits = convert::source_change(&mut cx.texts, &a.change, cx.enc)?;

@@ -1,22 +1,34 @@
-//! The server's state and how analysis runs off the async threads.
+//! The server's state, its two locks, and how analysis runs off the async
+//! threads.
 //!
-//! All state lives in one [`World`] behind a `std::sync::Mutex`. Handlers
-//! that change it (`didOpen`, `didChange`, ...) lock it and apply the change
-//! to the rope and the [`AnalysisHost`] before their first `.await`, so
-//! changes are applied in the order they arrive even though tower-lsp-server
-//! runs several handlers at once. Requests lock it only to take a
-//! [`Snapshot`] and cheap rope clones, then run the query on a blocking
-//! thread ([`Shared::query`]). A snapshot is never held while the lock is
-//! taken, so a host mutation (which cancels and waits for snapshots) cannot
-//! deadlock.
+//! - [`World`], behind the *documents lock* ([`Shared::lock`]): the open
+//!   documents (text and line index), the settings, the diagnostics
+//!   bookkeeping and the changes the analysis has not seen yet. Handlers
+//!   that change something (`didOpen`, `didChange`, ...) take it, apply the
+//!   change to the document and queue it, before their first `.await`, so
+//!   changes keep their arrival order. Nothing under it parses, analyses,
+//!   or touches the file system; the only work proportional to a document
+//!   is the edit itself.
+//! - [`Analysis`], behind the *analysis lock*: the [`AnalysisHost`] and
+//!   what it has applied. Only blocking threads take it ([`Shared::sync`]):
+//!   they move the queued changes into the host (where the program is
+//!   parsed) and take a [`Snapshot`]. The lock order is analysis, then
+//!   documents, never the reverse, and a snapshot is never held while the
+//!   analysis lock is taken, so a host mutation (which cancels running
+//!   queries and waits for them) cannot deadlock.
+//!
+//! A burst of edits is applied at once: the queue holds which documents
+//! changed, not their texts, so the host sees (and the analysis runs on)
+//! the last text only, and applying it cancels what runs on older
+//! snapshots (salsa's cancellation).
 
 use std::any::Any;
 use std::collections::{HashMap, HashSet};
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::sync::{Mutex, MutexGuard};
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex, MutexGuard};
 
-use mimic_ide::{AnalysisHost, Cancellable, FileId, Snapshot};
-use ropey::Rope;
+use mimic_ide::{AnalysisHost, Cancellable, FileId, LineIndex, Snapshot};
 use tower_lsp_server::jsonrpc::{self, ErrorCode};
 use tower_lsp_server::ls_types::{Position, Uri};
 
@@ -41,10 +53,19 @@ pub struct ClientCaps {
     pub tokens_refresh: bool,
 }
 
-/// Everything behind the lock.
+/// A change for the host other than a document's text, in arrival order.
+#[derive(Debug)]
+pub enum HostOp {
+    /// A document was closed.
+    Close(Uri, PathBuf),
+    /// New settings.
+    Settings(Settings),
+    /// Files changed on disk.
+    Disk(Vec<PathBuf>),
+}
+
+/// Everything behind the documents lock.
 pub struct World {
-    /// The analysis.
-    pub host: AnalysisHost,
     /// The open documents.
     pub docs: Documents,
     /// The client's settings.
@@ -61,13 +82,16 @@ pub struct World {
     pub closed: HashSet<Uri>,
     /// What was published last, per URI.
     pub published: HashMap<Uri, Vec<tower_lsp_server::ls_types::Diagnostic>>,
+    /// Changes the host has not seen, in order.
+    pending: Vec<HostOp>,
+    /// Open documents whose text the host has not seen.
+    pending_text: HashSet<Uri>,
 }
 
 impl World {
     /// A world with nothing open.
     pub fn new() -> World {
         World {
-            host: AnalysisHost::new(),
             docs: Documents::default(),
             config: Settings::default(),
             settings_given: false,
@@ -76,23 +100,9 @@ impl World {
             dirty: HashSet::new(),
             closed: HashSet::new(),
             published: HashMap::new(),
+            pending: Vec::new(),
+            pending_text: HashSet::new(),
         }
-    }
-
-    /// The URI of a file: the open document's own URI, else one made from the path.
-    pub fn uri_of(&self, file: FileId) -> Option<Uri> {
-        if let Some((uri, _)) = self.docs.by_file(file) {
-            return Some(uri.clone());
-        }
-        Uri::from_file_path(self.host.path(file))
-    }
-
-    /// Ropes of all open documents, by file.
-    pub fn open_ropes(&self) -> HashMap<FileId, Rope> {
-        self.docs
-            .iter()
-            .map(|(_, d)| (d.file, d.rope.clone()))
-            .collect()
     }
 
     /// Marks every open document for publishing.
@@ -101,23 +111,24 @@ impl World {
         self.dirty.extend(uris);
     }
 
-    /// Expression files the host reads from disk (named by an open
-    /// program's `defxpr`, not open themselves), with their URIs.
-    pub fn disk_xprs(&self) -> Vec<(Uri, FileId)> {
-        self.host
-            .files()
-            .into_iter()
-            .filter(|f| !self.host.is_open(*f))
-            .filter_map(|f| {
-                let path = self.host.path(f);
-                let xpr = Language::detect("", &path) == Language::Xpr && path.is_file();
-                if xpr {
-                    Some((Uri::from_file_path(&path)?, f))
-                } else {
-                    None
-                }
-            })
-            .collect()
+    /// Queues a change of `uri`'s text for the host.
+    pub fn text_changed(&mut self, uri: &Uri) {
+        self.pending_text.insert(uri.clone());
+        self.dirty.insert(uri.clone());
+    }
+
+    /// Queues another change for the host.
+    pub fn queue(&mut self, op: HostOp) {
+        if let HostOp::Close(uri, _) = &op {
+            self.pending_text.remove(uri);
+        }
+        self.pending.push(op);
+    }
+
+    /// Whether the host has seen version `version` of `uri`, and it is the
+    /// document's current one.
+    pub fn is_current(&self, uri: &Uri, version: i32) -> bool {
+        !self.pending_text.contains(uri) && self.docs.get(uri).map(|d| d.version) == Some(version)
     }
 }
 
@@ -127,7 +138,46 @@ impl Default for World {
     }
 }
 
-/// What a request's query sees: the file, its text, the snapshot.
+/// An open document as the host has it.
+#[derive(Clone, Debug)]
+pub struct Applied {
+    /// The host's id of its path.
+    pub file: FileId,
+    /// The version the host has.
+    pub version: i32,
+    /// The line index of that text.
+    pub index: Arc<LineIndex>,
+    /// What kind of file it is.
+    pub language: Language,
+}
+
+/// Everything behind the analysis lock.
+#[derive(Default)]
+pub struct Analysis {
+    /// The analysis.
+    pub host: AnalysisHost,
+    /// The open documents, as applied to the host.
+    pub open: HashMap<Uri, Applied>,
+    /// Counts the changes applied to the host (the key of the caches).
+    pub revision: u64,
+}
+
+impl Analysis {
+    /// Expression files the host reads from disk (named by an open
+    /// program's `defxpr`, not open themselves), with their paths; whether
+    /// they exist is the snapshot's to say.
+    pub fn disk_xprs(&self) -> Vec<(FileId, PathBuf)> {
+        self.host
+            .files()
+            .into_iter()
+            .filter(|f| !self.host.is_open(*f))
+            .map(|f| (f, self.host.path(f)))
+            .filter(|(_, path)| Language::detect("", path) == Language::Xpr)
+            .collect()
+    }
+}
+
+/// What a request's query sees: the file, its line index, the snapshot.
 pub struct Ctx<'a> {
     /// The snapshot the query runs on.
     pub snap: &'a Snapshot,
@@ -135,22 +185,26 @@ pub struct Ctx<'a> {
     pub file: FileId,
     /// Its URI.
     pub uri: Uri,
-    /// Its text, as the snapshot sees it.
-    pub rope: Rope,
+    /// The document's version the snapshot holds.
+    pub version: i32,
+    /// The host's revision of the snapshot.
+    pub revision: u64,
+    /// The line index of its text, as the snapshot sees it.
+    pub index: Arc<LineIndex>,
     /// The negotiated encoding.
     pub enc: Encoding,
     /// The client's capabilities.
     pub caps: ClientCaps,
     /// The client's settings.
     pub config: Settings,
-    /// Texts of other files.
+    /// Line indexes of other files.
     pub texts: Texts<'a>,
 }
 
 impl Ctx<'_> {
     /// The byte offset of a position in the request's file.
     pub fn offset(&self, pos: Position) -> u32 {
-        convert::position_to_offset(&self.rope, pos, self.enc)
+        convert::position_to_offset(&self.index, pos, self.enc)
     }
 }
 
@@ -208,6 +262,11 @@ pub async fn blocking<T: Send + 'static>(
 #[derive(Default)]
 pub struct Shared {
     world: Mutex<World>,
+    analysis: Mutex<Analysis>,
+    /// The URI of every file the host knows, by id (open documents' own).
+    uris: Mutex<Vec<Option<Uri>>>,
+    /// Results kept per document for the host revision they were computed at.
+    pub cache: crate::cache::Caches,
     /// Signalled on every change that needs new diagnostics.
     pub changed: tokio::sync::Notify,
     /// Set when `shutdown` arrives.
@@ -221,60 +280,150 @@ pub struct Shared {
     pub preview: crate::preview::Previews,
 }
 
+/// Locks a mutex; a panic elsewhere does not poison it for good.
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 impl Shared {
-    /// Locks the world (a panic elsewhere does not poison it for good).
+    /// Locks the documents (never held across an `.await` or while
+    /// analysing).
     pub fn lock(&self) -> MutexGuard<'_, World> {
-        self.world.lock().unwrap_or_else(|e| e.into_inner())
+        lock(&self.world)
+    }
+
+    /// Brings the host up to date with the documents and returns it,
+    /// locked. Blocking: parses what changed. Call it on a blocking thread
+    /// only, and drop the guard before running queries on a snapshot.
+    pub fn sync(&self) -> MutexGuard<'_, Analysis> {
+        let mut analysis = lock(&self.analysis);
+        let (ops, texts) = {
+            let mut world = self.lock();
+            let ops = std::mem::take(&mut world.pending);
+            let uris = std::mem::take(&mut world.pending_text);
+            let texts: Vec<_> = uris
+                .into_iter()
+                .filter_map(|uri| {
+                    let d = world.docs.get(&uri)?;
+                    // The one copy of the text per change (or burst of them).
+                    let text: Arc<str> = Arc::from(d.text.as_str());
+                    let applied = (d.path.clone(), d.version, d.index.clone(), d.language);
+                    Some((uri, text, applied))
+                })
+                .collect();
+            (ops, texts)
+        };
+        if ops.is_empty() && texts.is_empty() {
+            return analysis;
+        }
+        let a = &mut *analysis;
+        for op in ops {
+            match op {
+                HostOp::Close(uri, path) => {
+                    a.open.remove(&uri);
+                    a.host.close_file(&path);
+                }
+                HostOp::Settings(settings) => a.host.set_settings(settings),
+                HostOp::Disk(paths) => {
+                    for path in paths {
+                        a.host.file_changed_on_disk(&path);
+                    }
+                }
+            }
+        }
+        for (uri, text, (path, version, index, language)) in texts {
+            let file = a.host.set_file_text(&path, text);
+            let applied = Applied {
+                file,
+                version,
+                index,
+                language,
+            };
+            a.open.insert(uri, applied);
+        }
+        a.revision += 1;
+        self.update_uris(a);
+        analysis
+    }
+
+    /// Records the URIs of the files the host knows.
+    fn update_uris(&self, a: &Analysis) {
+        let files = a.host.files();
+        let mut uris = lock(&self.uris);
+        for f in &files[uris.len().min(files.len())..] {
+            uris.push(Uri::from_file_path(a.host.path(*f)));
+        }
+        for (uri, applied) in &a.open {
+            if let Some(slot) = uris.get_mut(applied.file.0 as usize) {
+                *slot = Some(uri.clone());
+            }
+        }
+    }
+
+    /// The URI of a file: the open document's own URI, else one made from the path.
+    pub fn uri_of(&self, file: FileId) -> Option<Uri> {
+        lock(&self.uris).get(file.0 as usize).cloned().flatten()
     }
 
     /// Runs `f` with the resolver of file URIs.
     pub fn with_uris<R>(&self, f: impl FnOnce(&dyn Fn(FileId) -> Option<Uri>) -> R) -> R {
-        let world = self.lock();
-        f(&|file| world.uri_of(file))
+        let uris = lock(&self.uris);
+        f(&|file| uris.get(file.0 as usize).cloned().flatten())
+    }
+
+    /// A snapshot of the host with every change applied, and the document
+    /// at `uri` as it holds it. Blocking.
+    pub fn snapshot_of(&self, uri: &Uri) -> Option<(Snapshot, Applied, u64)> {
+        let analysis = self.sync();
+        let applied = analysis.open.get(uri)?.clone();
+        Some((analysis.host.snapshot(), applied, analysis.revision))
     }
 
     /// Runs a query (for request `what`) on the document at `uri` on a
-    /// blocking thread. `Ok(None)` if the document is not open.
-    pub async fn query<T, F>(&self, what: &str, uri: &Uri, f: F) -> Result<Option<T>, QueryError>
+    /// blocking thread, after applying every change. `Ok(None)` if the
+    /// document is not open.
+    pub async fn query<T, F>(
+        self: &Arc<Self>,
+        what: &str,
+        uri: &Uri,
+        f: F,
+    ) -> Result<Option<T>, QueryError>
     where
         T: Send + 'static,
         F: FnOnce(&mut Ctx<'_>) -> Cancellable<T> + Send + 'static,
     {
-        let (snap, file, rope, enc, caps, config, open) = {
+        let (enc, caps, config) = {
             let world = self.lock();
-            let Some(doc) = world.docs.get(uri) else {
+            if world.docs.get(uri).is_none() {
                 return Ok(None);
-            };
-            (
-                world.host.snapshot(),
-                doc.file,
-                doc.rope.clone(),
-                world.enc,
-                world.caps,
-                world.config.clone(),
-                world.open_ropes(),
-            )
+            }
+            (world.enc, world.caps, world.config.clone())
         };
         let uri = uri.clone();
         let panic = self.panic_on.as_deref() == Some(what);
+        let shared = self.clone();
         blocking(move || {
             if panic {
                 panic!("MIMIC_LS_TEST_PANIC");
             }
-            let texts = Texts::new(&snap, open);
+            let Some((snap, applied, revision)) = shared.snapshot_of(&uri) else {
+                return Ok(None);
+            };
+            let texts = Texts::new(&snap, Some((applied.file, applied.index.clone())));
             let mut cx = Ctx {
                 snap: &snap,
-                file,
+                file: applied.file,
                 uri,
-                rope,
+                version: applied.version,
+                revision,
+                index: applied.index,
                 enc,
                 caps,
                 config,
                 texts,
             };
-            f(&mut cx)
+            f(&mut cx).map(Some)
         })
         .await
-        .map(Some)
     }
 }

@@ -156,15 +156,15 @@ fn two_thousand_random_edits() {
     host.set_settings(mimic_ide::Settings::default());
     let file = host.set_file_text(&path, Arc::from(text.as_str()));
     let snap = host.snapshot();
-    let rope = ropey::Rope::from_str(&text);
-    let mut texts = convert::Texts::new(&snap, Default::default());
+    let index = mimic_ide::LineIndex::lsp(&text);
+    let mut texts = convert::Texts::new(&snap, None);
     let fresh: Vec<String> = snap
         .diagnostics(file)
         .expect("not cancelled")
         .iter()
         .map(|d| {
             let p =
-                convert::diagnostic(&rope, d, &mut texts, Encoding::Utf16).expect("not cancelled");
+                convert::diagnostic(&index, d, &mut texts, Encoding::Utf16).expect("not cancelled");
             key(&serde_json::to_value(p.diagnostic).expect("json"))
         })
         .collect();

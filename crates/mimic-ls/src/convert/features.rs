@@ -2,17 +2,17 @@
 //!
 //! Results that name other files ([`FileId`]s) convert in two steps: positions
 //! first, on the blocking thread that holds the snapshot ([`Texts`] gives the
-//! text of any file), then URIs, on the server side where the host knows the
-//! paths ([`FileEdits`], [`FileLoc`], [`PendingDiagnostic`]).
+//! line index of any file), then URIs ([`FileEdits`], [`FileLoc`],
+//! [`PendingDiagnostic`]).
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use mimic_ide::{
     Assist, AssistKind, Cancellable, CompletionItem, CompletionKind, DocumentSymbol, FileId, Fold,
-    FoldKind, Highlight, IdeDiagnostic, InlayHint, Severity, Snapshot, SourceChange, SymbolKind,
-    TextEdit,
+    FoldKind, Highlight, IdeDiagnostic, InlayHint, LineIndex, Severity, Snapshot, SourceChange,
+    SymbolKind, TextEdit,
 };
-use ropey::Rope;
 use serde_json::Value;
 use tower_lsp_server::ls_types::{
     self as lsp, CodeActionKind, CompletionItemKind, DiagnosticRelatedInformation,
@@ -22,28 +22,31 @@ use tower_lsp_server::ls_types::{
 
 use super::{Encoding, offset_to_position, range};
 
-/// The texts of the files a result names, as ropes: the open documents' ropes
-/// (captured with the snapshot) or else the snapshot's text.
+/// The line indexes of the files a result names: the request's document's
+/// (the one of the text the snapshot holds) or else the snapshot's, built
+/// once per revision of the file.
 pub struct Texts<'a> {
     snap: &'a Snapshot,
-    ropes: HashMap<FileId, Rope>,
+    indexes: HashMap<FileId, Arc<LineIndex>>,
 }
 
 impl<'a> Texts<'a> {
-    /// `open` holds the ropes of the open documents, as the snapshot sees them.
-    pub fn new(snap: &'a Snapshot, open: HashMap<FileId, Rope>) -> Texts<'a> {
-        Texts { snap, ropes: open }
+    /// `known` is the index of an open document's text as the snapshot sees it.
+    pub fn new(snap: &'a Snapshot, known: Option<(FileId, Arc<LineIndex>)>) -> Texts<'a> {
+        Texts {
+            snap,
+            indexes: known.into_iter().collect(),
+        }
     }
 
-    /// The text of `file`.
-    pub fn rope(&mut self, file: FileId) -> Cancellable<Rope> {
-        if let Some(r) = self.ropes.get(&file) {
-            return Ok(r.clone());
+    /// The line index of `file`.
+    pub fn index(&mut self, file: FileId) -> Cancellable<Arc<LineIndex>> {
+        if let Some(index) = self.indexes.get(&file) {
+            return Ok(index.clone());
         }
-        let text = self.snap.file_text(file)?;
-        let rope = Rope::from_str(&text);
-        self.ropes.insert(file, rope.clone());
-        Ok(rope)
+        let index = self.snap.line_index(file)?;
+        self.indexes.insert(file, index.clone());
+        Ok(index)
     }
 }
 
@@ -59,10 +62,10 @@ pub struct FileLoc {
 impl FileLoc {
     /// Converts `range` of `file`.
     pub fn new(texts: &mut Texts, file: FileId, r: (u32, u32), enc: Encoding) -> Cancellable<Self> {
-        let rope = texts.rope(file)?;
+        let index = texts.index(file)?;
         Ok(FileLoc {
             file,
-            range: range(&rope, r, enc),
+            range: range(&index, r, enc),
         })
     }
 
@@ -76,18 +79,18 @@ impl FileLoc {
 pub type FileEdits = Vec<(FileId, Vec<lsp::TextEdit>)>;
 
 /// A text edit.
-pub fn text_edit(rope: &Rope, e: &TextEdit, enc: Encoding) -> lsp::TextEdit {
-    lsp::TextEdit::new(range(rope, e.range, enc), e.new_text.clone())
+pub fn text_edit(index: &LineIndex, e: &TextEdit, enc: Encoding) -> lsp::TextEdit {
+    lsp::TextEdit::new(range(index, e.range, enc), e.new_text.clone())
 }
 
 /// Converts the positions of a source change.
 pub fn source_change(texts: &mut Texts, c: &SourceChange, enc: Encoding) -> Cancellable<FileEdits> {
     let mut out = Vec::with_capacity(c.edits.len());
     for (file, edits) in &c.edits {
-        let rope = texts.rope(*file)?;
+        let index = texts.index(*file)?;
         out.push((
             *file,
-            edits.iter().map(|e| text_edit(&rope, e, enc)).collect(),
+            edits.iter().map(|e| text_edit(&index, e, enc)).collect(),
         ));
     }
     Ok(out)
@@ -146,10 +149,10 @@ pub fn severity(s: Severity) -> DiagnosticSeverity {
     }
 }
 
-/// A diagnostic of the file whose text is `rope`; its message ends with the
+/// A diagnostic of the file whose line index is `index`; its message ends with the
 /// help, if any, on a line of its own.
 pub fn diagnostic(
-    rope: &Rope,
+    index: &LineIndex,
     d: &IdeDiagnostic,
     texts: &mut Texts,
     enc: Encoding,
@@ -163,7 +166,7 @@ pub fn diagnostic(
         related.push((FileLoc::new(texts, fr.file, fr.range, enc)?, msg.clone()));
     }
     let diagnostic = lsp::Diagnostic {
-        range: range(rope, d.range, enc),
+        range: range(index, d.range, enc),
         severity: Some(severity(d.severity)),
         code: Some(NumberOrString::String(d.code.as_str().to_string())),
         source: Some("mimic".to_owned()),
@@ -178,13 +181,13 @@ pub fn diagnostic(
 }
 
 /// A markdown hover.
-pub fn hover(rope: &Rope, h: &mimic_ide::Hover, enc: Encoding) -> lsp::Hover {
+pub fn hover(index: &LineIndex, h: &mimic_ide::Hover, enc: Encoding) -> lsp::Hover {
     lsp::Hover {
         contents: lsp::HoverContents::Markup(MarkupContent {
             kind: MarkupKind::Markdown,
             value: h.markdown.clone(),
         }),
-        range: Some(range(rope, h.range, enc)),
+        range: Some(range(index, h.range, enc)),
     }
 }
 
@@ -204,7 +207,12 @@ fn with_uri(arg: &Value, uri: &Uri) -> Value {
 
 /// A code lens; command argument objects without a `uri` (mimic-ide does not
 /// know URIs) get the document's.
-pub fn code_lens(rope: &Rope, l: &mimic_ide::CodeLens, uri: &Uri, enc: Encoding) -> lsp::CodeLens {
+pub fn code_lens(
+    index: &LineIndex,
+    l: &mimic_ide::CodeLens,
+    uri: &Uri,
+    enc: Encoding,
+) -> lsp::CodeLens {
     let command = l.command.as_ref().map(|c| {
         let arguments = match &c.arguments {
             Value::Array(items) => items.iter().map(|a| with_uri(a, uri)).collect(),
@@ -226,16 +234,16 @@ pub fn code_lens(rope: &Rope, l: &mimic_ide::CodeLens, uri: &Uri, enc: Encoding)
         })
     });
     lsp::CodeLens {
-        range: range(rope, l.range, enc),
+        range: range(index, l.range, enc),
         command,
         data: None,
     }
 }
 
 /// An inlay hint.
-pub fn inlay_hint(rope: &Rope, h: &InlayHint, enc: Encoding) -> lsp::InlayHint {
+pub fn inlay_hint(index: &LineIndex, h: &InlayHint, enc: Encoding) -> lsp::InlayHint {
     lsp::InlayHint {
-        position: offset_to_position(rope, h.offset, enc),
+        position: offset_to_position(index, h.offset, enc),
         label: lsp::InlayHintLabel::String(h.label.clone()),
         kind: None,
         text_edits: None,
@@ -315,9 +323,9 @@ pub fn completion(c: &CompletionItem, snippets: bool) -> lsp::CompletionItem {
 }
 
 /// A document highlight.
-pub fn highlight(rope: &Rope, h: &Highlight, enc: Encoding) -> lsp::DocumentHighlight {
+pub fn highlight(index: &LineIndex, h: &Highlight, enc: Encoding) -> lsp::DocumentHighlight {
     lsp::DocumentHighlight {
-        range: range(rope, h.range, enc),
+        range: range(index, h.range, enc),
         kind: Some(if h.write {
             DocumentHighlightKind::WRITE
         } else {
@@ -338,7 +346,11 @@ fn symbol_kind(k: SymbolKind) -> lsp::SymbolKind {
 
 /// A hierarchical document symbol (its selection range kept inside its range).
 #[allow(deprecated)] // `deprecated` is a required field of the LSP type
-pub fn document_symbol(rope: &Rope, s: &DocumentSymbol, enc: Encoding) -> lsp::DocumentSymbol {
+pub fn document_symbol(
+    index: &LineIndex,
+    s: &DocumentSymbol,
+    enc: Encoding,
+) -> lsp::DocumentSymbol {
     let full = s.full_range;
     let focus = (s.focus_range.0.max(full.0), s.focus_range.1.min(full.1));
     let focus = if focus.0 <= focus.1 {
@@ -356,34 +368,39 @@ pub fn document_symbol(rope: &Rope, s: &DocumentSymbol, enc: Encoding) -> lsp::D
         kind: symbol_kind(s.kind),
         tags: None,
         deprecated: None,
-        range: range(rope, full, enc),
-        selection_range: range(rope, focus, enc),
+        range: range(index, full, enc),
+        selection_range: range(index, focus, enc),
         children: Some(
             s.children
                 .iter()
-                .map(|c| document_symbol(rope, c, enc))
+                .map(|c| document_symbol(index, c, enc))
                 .collect(),
         ),
     }
 }
 
-/// A folding range in whole lines. A fold that ends with a closing bracket
-/// first on its line ends on the line before, so the bracket stays visible.
-/// Folds of one line are dropped.
-pub fn folding_range(rope: &Rope, f: &Fold, enc: Encoding) -> Option<lsp::FoldingRange> {
+/// A folding range in whole lines of `text`. A fold that ends with a
+/// closing bracket first on its line ends on the line before, so the
+/// bracket stays visible. Folds of one line are dropped.
+pub fn folding_range(
+    index: &LineIndex,
+    text: &str,
+    f: &Fold,
+    enc: Encoding,
+) -> Option<lsp::FoldingRange> {
     let (s, e) = (f.range.0.min(f.range.1), f.range.0.max(f.range.1));
-    let start = offset_to_position(rope, s, enc).line;
-    let last_char = rope
-        .byte_to_char((e as usize).min(rope.len_bytes()))
-        .saturating_sub(1);
-    let mut end = rope.char_to_line(last_char) as u32;
+    let e = e.min(index.len());
+    let start = offset_to_position(index, s, enc).line;
+    let last = e.saturating_sub(1).max(s);
+    let mut end = index.line(last);
     if f.kind == FoldKind::Region && end > start {
-        let line_start = rope.line_to_char(end as usize);
-        let before: String = rope
-            .slice(line_start..last_char.max(line_start))
-            .to_string();
-        let closing = matches!(rope.get_char(last_char), Some('}' | ']' | ')' | '>'));
-        if closing && before.trim().is_empty() {
+        let line_start = index.line_start(end).unwrap_or(0) as usize;
+        let closing = matches!(
+            text.as_bytes().get(last as usize),
+            Some(b'}' | b']' | b')' | b'>')
+        );
+        let before = text.get(line_start..(last as usize).max(line_start));
+        if closing && before.is_some_and(|b| b.trim().is_empty()) {
             end -= 1;
         }
     }
@@ -400,7 +417,7 @@ pub fn folding_range(rope: &Rope, f: &Fold, enc: Encoding) -> Option<lsp::Foldin
 
 /// A selection range from mimic-ide's ranges, innermost first.
 pub fn selection_range(
-    rope: &Rope,
+    index: &LineIndex,
     ranges: &[(u32, u32)],
     at: lsp::Position,
     enc: Encoding,
@@ -408,7 +425,7 @@ pub fn selection_range(
     let mut current: Option<lsp::SelectionRange> = None;
     for r in ranges.iter().rev() {
         current = Some(lsp::SelectionRange {
-            range: range(rope, *r, enc),
+            range: range(index, *r, enc),
             parent: current.map(Box::new),
         });
     }

@@ -1,12 +1,11 @@
 //! Semantic tokens: the legend and the relative encoding.
 
-use mimic_ide::{SemanticToken, SemanticTokenKind};
-use ropey::Rope;
+use mimic_ide::{LineIndex, SemanticToken, SemanticTokenKind};
 use tower_lsp_server::ls_types::{
-    self as lsp, SemanticTokenModifier, SemanticTokenType, SemanticTokensLegend,
+    self as lsp, SemanticTokenModifier, SemanticTokenType, SemanticTokensEdit, SemanticTokensLegend,
 };
 
-use super::{Encoding, line_end_char, to_u32, units};
+use super::Encoding;
 
 /// Token types of the legend, in the order of [`type_index`].
 pub const LEGEND_TYPES: [SemanticTokenType; 9] = [
@@ -66,22 +65,24 @@ fn modifiers(token: &SemanticToken) -> u32 {
 
 /// Encodes tokens relative to each other in `enc` units. Tokens are sorted;
 /// one that overlaps its predecessor is dropped; a token spanning lines (a
-/// block comment) becomes one token per line, without the line breaks. With
-/// `within` only the tokens intersecting that byte range are kept.
+/// block comment, or a lone CR inside a comment) becomes one token per
+/// line, without the line breaks. With `within` only the tokens
+/// intersecting that byte range are kept.
 pub fn semantic_tokens(
-    rope: &Rope,
+    index: &LineIndex,
     mut tokens: Vec<SemanticToken>,
     enc: Encoding,
     within: Option<(u32, u32)>,
 ) -> Vec<lsp::SemanticToken> {
     tokens.sort_by_key(|t| (t.range.0, t.range.1));
-    let len = rope.len_bytes();
+    let len = index.len();
+    let enc = enc.ide();
     let mut out = Vec::with_capacity(tokens.len());
-    let (mut prev_line, mut prev_col) = (0usize, 0usize);
+    let (mut prev_line, mut prev_col) = (0u32, 0u32);
     let mut last_end = 0u32;
     for token in &tokens {
         let (s, e) = token.range;
-        if e <= s || s < last_end || s as usize >= len {
+        if e <= s || s < last_end || s >= len {
             continue;
         }
         if let Some((ws, we)) = within
@@ -92,25 +93,23 @@ pub fn semantic_tokens(
         last_end = e;
         let ty = type_index(token.kind);
         let mods = modifiers(token);
-        let sc = rope.byte_to_char(s as usize);
-        let ec = rope.byte_to_char((e as usize).min(len));
-        let first = rope.char_to_line(sc);
-        let last = rope.char_to_line(ec);
-        for line in first..=last {
-            let ls = rope.line_to_char(line);
-            let from = sc.max(ls);
-            let to = ec.min(line_end_char(rope, line));
+        let e = e.min(len);
+        for line in index.line(s)..=index.line(e) {
+            let (Some(ls), Some(le)) = (index.line_start(line), index.line_end(line)) else {
+                continue;
+            };
+            let (from, to) = (s.max(ls), e.min(le));
             if to <= from {
                 continue;
             }
-            let col = units(rope, ls, from, enc);
-            let length = units(rope, from, to, enc);
+            let (_, col) = index.position(from, enc);
+            let length = index.units(from, to, enc);
             let delta_line = line - prev_line;
             let delta_start = if delta_line == 0 { col - prev_col } else { col };
             out.push(lsp::SemanticToken {
-                delta_line: to_u32(delta_line),
-                delta_start: to_u32(delta_start),
-                length: to_u32(length),
+                delta_line,
+                delta_start,
+                length,
                 token_type: ty,
                 token_modifiers_bitset: mods,
             });
@@ -119,4 +118,31 @@ pub fn semantic_tokens(
         }
     }
     out
+}
+
+/// The edit that turns the encoded tokens `old` into `new`: one
+/// replacement between their common prefix and suffix (in the integers of
+/// the protocol, five per token); none when they are equal.
+pub fn tokens_delta(
+    old: &[lsp::SemanticToken],
+    new: &[lsp::SemanticToken],
+) -> Vec<SemanticTokensEdit> {
+    let prefix = old.iter().zip(new).take_while(|(a, b)| a == b).count();
+    let rest = (old.len() - prefix).min(new.len() - prefix);
+    let suffix = old[prefix..]
+        .iter()
+        .rev()
+        .zip(new[prefix..].iter().rev())
+        .take(rest)
+        .take_while(|(a, b)| a == b)
+        .count();
+    if prefix == old.len() && prefix == new.len() {
+        return Vec::new();
+    }
+    let data = new[prefix..new.len() - suffix].to_vec();
+    vec![SemanticTokensEdit {
+        start: (prefix * 5) as u32,
+        delete_count: ((old.len() - prefix - suffix) * 5) as u32,
+        data: Some(data),
+    }]
 }
