@@ -72,7 +72,8 @@ fn status_kb(pid: u32, key: &str) -> f64 {
         .unwrap_or(0.0)
 }
 
-/// Sends one edit (byte range of `text` replaced) and applies it to `text`.
+/// Sends one edit (byte range of `text` replaced) and applies it to
+/// `text`; the instant it was sent (after the client's own work).
 fn send_edit(
     c: &mut Client,
     uri: &str,
@@ -80,10 +81,12 @@ fn send_edit(
     text: &mut String,
     at: (usize, usize),
     new: &str,
-) {
+) -> Instant {
     let (p, q) = (position(text, at.0, true), position(text, at.1, true));
     text.replace_range(at.0..at.1, new);
+    let sent = Instant::now();
     c.edit(uri, version, p, q, new);
+    sent
 }
 
 fn wait_diagnostics(c: &mut Client, uri: &str, version: i64) -> Instant {
@@ -130,8 +133,7 @@ fn run(
         for i in 0..edits {
             let (range, new) = kind.edit(&text, i % 2 == 1);
             version += 1;
-            let sent = Instant::now();
-            send_edit(&mut c, &uri, version, &mut text, range, &new);
+            let sent = send_edit(&mut c, &uri, version, &mut text, range, &new);
             samples.push(wait_diagnostics(&mut c, &uri, version).duration_since(sent));
         }
         if edits % 2 == 1 {
@@ -184,7 +186,9 @@ fn run(
         version += 1;
         send_edit(&mut c, &uri, version, &mut text, range, &new);
     }
-    wait_diagnostics(&mut c, &uri, version);
+    if rest > 0 {
+        wait_diagnostics(&mut c, &uri, version);
+    }
     let pid = c.pid();
     f.value(
         &format!("RSS after {version} edits"),

@@ -129,7 +129,11 @@ static DELETED: std::sync::Mutex<Option<(usize, String)>> = std::sync::Mutex::ne
 
 /// The text of block `i`.
 pub fn block(i: usize) -> String {
-    let nod = if i.is_multiple_of(14) { "    nod;\n" } else { "" };
+    let nod = if i.is_multiple_of(14) {
+        "    nod;\n"
+    } else {
+        ""
+    };
     format!(
         "  [ // block {i}\n    jaw <in=0.05,hold=0.1,out=0.05,value=0.3{d}>;\n    \
          eyelid_right <min=0.1,max=0.2,period=2>;\n    blink;\n{nod}    \
