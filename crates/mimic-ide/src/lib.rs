@@ -47,7 +47,6 @@ mod index;
 mod inlay;
 mod item_syntax;
 mod lenses;
-mod line_index;
 mod links;
 mod navigation;
 mod output;
@@ -66,8 +65,8 @@ mod xpr;
 mod fixture;
 
 pub use host::{AnalysisHost, Cancellable, Cancelled, Snapshot};
-pub use line_index::{LineIndex, PositionEncoding};
 pub use links::{DocumentLink, code_url};
+pub use mimic_analysis::lines::{LineBreaks, LineIndex, PositionEncoding};
 pub use mimic_analysis::{Decimal, Fix, Overrides, ParamFill};
 pub use mimic_fmt::{FormatOptions, FormatSettings};
 pub use mimic_syntax::Code;

@@ -1,13 +1,18 @@
-//! Publishing diagnostics: one background task, debounced.
+//! Publishing diagnostics: one background task.
 //!
 //! Every change marks documents dirty and signals [`Shared::changed`]. The
-//! task waits until no change came for [`DEBOUNCE`], takes a snapshot with the
-//! versions of the open documents, computes all their diagnostics on a
-//! blocking thread and publishes those of dirty documents (and of any whose
-//! diagnostics changed, as an edit in a `.xpr` file changes the program's).
-//! A round cancelled by a newer change is dropped (that change signalled a
-//! new round); a result for a version that is no longer current is dropped
-//! too. Only this task publishes, so publications never overtake each other.
+//! task waits until no change came for [`DEBOUNCE`], then runs a round on a
+//! blocking thread: it applies the queued changes to the host
+//! ([`Shared::sync`]: the parse), takes a snapshot with the versions of the
+//! open documents, and computes all their diagnostics. If a change arrives
+//! while a round runs, the task applies it at once (on another blocking
+//! thread), which cancels the round's queries (salsa's cancellation), and
+//! starts a new round on the new text: a burst of keystrokes analyses only
+//! the last text. Diagnostics of dirty documents are published (and of any
+//! whose diagnostics changed, as an edit in a `.xpr` file changes the
+//! program's); a result for a version that is no longer current is
+//! dropped. Only this task publishes, so publications never overtake each
+//! other.
 //!
 //! Besides the open documents, the expression and project files that open
 //! programs read are published while they exist on disk; a file that was
@@ -17,30 +22,30 @@
 //! shows a progress when it takes over 200 ms ([`crate::progress`]).
 
 use std::collections::HashSet;
+use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 use std::time::Duration;
 
-use mimic_ide::FileId;
-use ropey::Rope;
+use mimic_ide::{Cancellable, FileId, LineIndex};
 use tower_lsp_server::Client;
 use tower_lsp_server::ls_types::{MessageType, Uri};
 
 use crate::convert::{self, PendingDiagnostic, Texts};
 use crate::progress::Progress;
-use crate::world::{QueryError, Shared, World, blocking};
+use crate::world::{Shared, panic_message};
 
-/// The file name of a project file.
-const PROJECT_FILE: &str = "mimic.toml";
-
-/// How long the text must be still before diagnostics are computed.
-pub const DEBOUNCE: Duration = Duration::from_millis(5);
+/// How long the text must be still before diagnostics are computed: long
+/// enough to take the changes of one message burst together.
+pub const DEBOUNCE: Duration = Duration::from_millis(1);
 
 struct Item {
     uri: Uri,
     file: FileId,
     version: Option<i32>,
-    rope: Option<Rope>,
+    index: Option<Arc<LineIndex>>,
 }
+
+type Round = Vec<(Item, Vec<PendingDiagnostic>)>;
 
 /// Runs forever: publishes diagnostics after changes.
 pub async fn run(client: Client, shared: Arc<Shared>) {
@@ -50,110 +55,122 @@ pub async fn run(client: Client, shared: Arc<Shared>) {
             .await
             .is_ok()
         {}
-        round(&client, &shared).await;
+        let progress = first_analysis(&client, &shared);
+        loop {
+            let s = shared.clone();
+            let mut task = tokio::task::spawn_blocking(move || {
+                catch_unwind(AssertUnwindSafe(|| compute(&s))).map_err(|p| panic_message(&*p))
+            });
+            let newer = tokio::select! {
+                done = &mut task => {
+                    finish(&client, &shared, done).await;
+                    false
+                }
+                () = shared.changed.notified() => true,
+            };
+            if !newer {
+                break;
+            }
+            // Apply the newer change now: this cancels the running round.
+            let s = shared.clone();
+            let _ = tokio::task::spawn_blocking(move || drop(s.sync())).await;
+            // The round ends soon (cancelled, or done: only current versions
+            // are published); then the next round runs on the new text.
+            finish(&client, &shared, task.await).await;
+        }
+        if let Some(progress) = progress {
+            progress.finish();
+        }
     }
 }
 
-/// Files the server publishes without the editor having them open: the
-/// expression files an open program reads and the project files
-/// (`mimic.toml`) of open documents, when they exist on disk.
-fn disk_files(world: &World) -> Vec<(Uri, FileId)> {
-    let mut files = world.disk_xprs();
-    for file in world.host.files() {
-        if world.host.is_open(file) {
-            continue;
-        }
-        let path = world.host.path(file);
-        let project = path.file_name().is_some_and(|n| n == PROJECT_FILE);
-        if project
-            && path.is_file()
-            && let Some(uri) = Uri::from_file_path(&path)
-        {
-            files.push((uri, file));
-        }
-    }
-    files
+/// A progress for the first analysis of a document never published yet,
+/// which may take a while for a big file.
+fn first_analysis(client: &Client, shared: &Shared) -> Option<Progress> {
+    let world = shared.lock();
+    let path = world
+        .docs
+        .iter()
+        .find(|(uri, _)| !world.published.contains_key(*uri))
+        .map(|(_, d)| d.path.clone())?;
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    Some(Progress::start(
+        client,
+        None,
+        world.caps.work_done_progress,
+        format!("Analysing {name}"),
+    ))
 }
 
-async fn round(client: &Client, shared: &Shared) {
-    let (snap, items, enc, open, progress) = {
-        let world = shared.lock();
-        let mut items: Vec<Item> = world
-            .docs
+/// The diagnostics of every open document and of the expression files read
+/// from disk, on a snapshot with every change applied. Blocking.
+fn compute(shared: &Shared) -> Cancellable<Round> {
+    let (snap, mut items, disk) = {
+        let analysis = shared.sync();
+        let items: Vec<Item> = analysis
+            .open
             .iter()
-            .map(|(uri, d)| Item {
+            .map(|(uri, a)| Item {
                 uri: uri.clone(),
-                file: d.file,
-                version: Some(d.version),
-                rope: Some(d.rope.clone()),
+                file: a.file,
+                version: Some(a.version),
+                index: Some(a.index.clone()),
             })
             .collect();
-        // A document never published yet is analysed for the first time:
-        // that may take a while for a big file.
-        let first = items
-            .iter()
-            .filter(|i| !world.published.contains_key(&i.uri))
-            .map(|i| world.docs.get(&i.uri).map(|d| d.path.clone()))
-            .next()
-            .flatten();
-        let progress = first.map(|path| {
-            let name = path
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            Progress::start(
-                client,
-                None,
-                world.caps.work_done_progress,
-                format!("Analysing {name}"),
-            )
-        });
-        items.extend(disk_files(&world).into_iter().map(|(uri, file)| Item {
-            uri,
-            file,
-            version: None,
-            rope: None,
-        }));
-        (
-            world.host.snapshot(),
-            items,
-            world.enc,
-            world.open_ropes(),
-            progress,
-        )
+        (analysis.host.snapshot(), items, analysis.disk_files())
     };
-    let computed = blocking(move || {
-        let mut texts = Texts::new(&snap, open);
-        let mut out = Vec::with_capacity(items.len());
-        for item in items {
-            let rope = match &item.rope {
-                Some(r) => r.clone(),
-                None => texts.rope(item.file)?,
-            };
-            let mut list = Vec::new();
-            for d in snap.diagnostics(item.file)? {
-                list.push(convert::diagnostic(&rope, &d, &mut texts, enc)?);
-            }
-            out.push((item, list));
+    for (file, path) in disk {
+        if snap.file_exists(file)?
+            && let Some(uri) = Uri::from_file_path(&path)
+        {
+            items.push(Item {
+                uri,
+                file,
+                version: None,
+                index: None,
+            });
         }
-        Ok(out)
-    })
-    .await;
-    if let Some(progress) = progress {
-        progress.finish();
     }
-    let computed = match computed {
-        Ok(c) => c,
-        Err(QueryError::Cancelled) => {
-            // A newer change cancelled this round and signalled the next one.
-            shared.changed.notify_one();
-            return;
+    let mut texts = Texts::new(&snap, None);
+    let enc = shared.lock().enc;
+    let mut out = Vec::with_capacity(items.len());
+    for item in items {
+        let index = match &item.index {
+            Some(i) => i.clone(),
+            None => texts.index(item.file)?,
+        };
+        let mut list = Vec::new();
+        for d in snap.diagnostics(item.file)? {
+            list.push(convert::diagnostic(&index, &d, &mut texts, enc)?);
         }
-        Err(QueryError::Panic(msg)) => {
+        out.push((item, list));
+    }
+    Ok(out)
+}
+
+/// Publishes a round's result (what is still current).
+async fn finish(
+    client: &Client,
+    shared: &Shared,
+    joined: Result<Result<Cancellable<Round>, String>, tokio::task::JoinError>,
+) {
+    let computed = match joined {
+        Ok(Ok(Ok(c))) => c,
+        // Cancelled by a newer change, whose round publishes.
+        Ok(Ok(Err(_cancelled))) => return,
+        Ok(Err(msg)) => {
             let text = format!(
                 "mimic-ls: diagnostics stopped on an internal error ({msg}); \
                  they are computed again on the next change"
             );
+            client.log_message(MessageType::ERROR, text).await;
+            return;
+        }
+        Err(e) => {
+            let text = format!("mimic-ls: diagnostics failed: {e}");
             client.log_message(MessageType::ERROR, text).await;
             return;
         }
@@ -170,7 +187,7 @@ async fn round(client: &Client, shared: &Shared) {
         let mut versions = Vec::with_capacity(computed.len());
         for (item, pending) in computed {
             let current = match item.version {
-                Some(v) => world.docs.get(&item.uri).map(|d| d.version) == Some(v),
+                Some(v) => world.is_current(&item.uri, v),
                 None => world.docs.get(&item.uri).is_none(),
             };
             if !current {
@@ -178,7 +195,7 @@ async fn round(client: &Client, shared: &Shared) {
             }
             let mut diags: Vec<_> = pending
                 .into_iter()
-                .map(|p: PendingDiagnostic| p.finish(&|f| world.uri_of(f)))
+                .map(|p: PendingDiagnostic| p.finish(&|f| shared.uri_of(f)))
                 .collect();
             convert::describe_codes(&mut diags, world.config.docs_url.as_deref());
             lists.push((item.uri, diags));

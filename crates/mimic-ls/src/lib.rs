@@ -9,6 +9,7 @@
 //! progress ([`progress`]), the workspace folder ([`workspace`]), log
 //! texts ([`messages`]) and the `LanguageServer` glue ([`server`]).
 
+pub mod cache;
 pub mod capabilities;
 pub mod commands;
 pub mod config;

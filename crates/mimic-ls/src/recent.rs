@@ -116,7 +116,6 @@ pub fn no_program(command: &str) -> jsonrpc::Error {
 mod tests {
     use std::path::PathBuf;
 
-    use ropey::Rope;
     use serde_json::json;
 
     use super::*;
@@ -124,13 +123,12 @@ mod tests {
 
     fn open(docs: &mut Documents, uri: &str, language: Language) -> Uri {
         let uri: Uri = uri.parse().expect("uri");
-        let doc = Document {
-            path: PathBuf::from(uri.path().as_str()),
-            file: mimic_ide::FileId(0),
-            version: 1,
-            rope: Rope::new(),
+        let doc = Document::new(
+            PathBuf::from(uri.path().as_str()),
+            1,
+            String::new(),
             language,
-        };
+        );
         docs.open(uri.clone(), doc);
         uri
     }

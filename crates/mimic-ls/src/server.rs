@@ -13,7 +13,7 @@ use crate::commands;
 use crate::config::settings_from_json;
 use crate::convert::{self, Encoding, FileLoc};
 use crate::documents::{Document, Language, uri_to_path};
-use crate::world::{Ctx, QueryError, Shared};
+use crate::world::{Ctx, HostOp, QueryError, Shared};
 use mimic_ide::Settings;
 
 /// The language server.
@@ -60,6 +60,23 @@ impl Server {
         crate::preview::cursor(&self.shared, params);
     }
 
+    /// The document's semantic tokens, from the cache when the host has not
+    /// changed since they were computed.
+    async fn tokens(&self, what: &str, uri: &Uri) -> Result<Option<crate::cache::Tokens>> {
+        let shared = self.shared.clone();
+        self.query(what, uri, move |cx| {
+            if let Some(t) = shared.cache.tokens(&cx.uri)
+                && t.revision == cx.revision
+            {
+                return Ok(t);
+            }
+            let tokens = cx.snap.semantic_tokens(cx.file)?;
+            let data = convert::semantic_tokens(&cx.index, tokens, cx.enc, None);
+            Ok(shared.cache.store_tokens(&cx.uri, cx.revision, data))
+        })
+        .await
+    }
+
     async fn log(&self, typ: MessageType, text: String) {
         self.client.log_message(typ, text).await;
     }
@@ -68,7 +85,7 @@ impl Server {
     async fn apply_config(&self, config: Settings, warnings: Vec<String>) {
         let caps = {
             let mut world = self.shared.lock();
-            world.host.set_settings(config.clone());
+            world.queue(HostOp::Settings(config.clone()));
             world.config = config;
             world.mark_all_dirty();
             world.caps
@@ -152,7 +169,7 @@ impl LanguageServer for Server {
             world.settings_given = config.is_some();
             world.roots = crate::workspace::Roots::from_initialize(&params);
             if let Some((c, _)) = &config {
-                world.host.set_settings(c.clone());
+                world.queue(HostOp::Settings(c.clone()));
                 world.config = c.clone();
             }
         }
@@ -200,45 +217,36 @@ impl LanguageServer for Server {
         {
             let mut world = self.shared.lock();
             let path = world.roots.document_path(&doc.uri);
-            let rope = ropey::Rope::from_str(&doc.text);
-            let file = world.host.set_file_text(&path, Arc::from(doc.text));
             let language = Language::detect(&doc.language_id, &path);
-            world.docs.open(
-                doc.uri.clone(),
-                Document {
-                    path,
-                    file,
-                    version: doc.version,
-                    rope,
-                    language,
-                },
-            );
+            let document = Document::new(path, doc.version, doc.text, language);
+            world.docs.open(doc.uri.clone(), document);
             world.closed.remove(&doc.uri);
             world.touch(&doc.uri);
-            world.dirty.insert(doc.uri);
+            world.text_changed(&doc.uri);
         }
+        self.shared.cache.forget(&doc.uri);
         self.shared.changed.notify_one();
     }
 
     async fn did_change(&self, params: DidChangeTextDocumentParams) {
         let uri = params.text_document.uri;
         let version = params.text_document.version;
-        // Applied under the lock, before any `.await`: changes keep their order.
+        // Applied to the document under the lock, before any `.await`, so
+        // changes keep their order; the host gets the text in `Shared::sync`,
+        // on a blocking thread.
         let problem = {
             let mut guard = self.shared.lock();
             let world = &mut *guard;
-            let (doc, problem) =
+            let (applied, problem) =
                 match world
                     .docs
                     .change(&uri, version, &params.content_changes, world.enc)
                 {
-                    Ok(doc) => (Some(doc), None),
-                    Err((e, doc)) => (doc, Some(e)),
+                    Ok(_) => (true, None),
+                    Err((e, doc)) => (doc.is_some(), Some(e)),
                 };
-            if let Some(doc) = doc {
-                let (path, text) = (doc.path.clone(), doc.text());
-                world.host.set_file_text(&path, text);
-                world.dirty.insert(uri.clone());
+            if applied {
+                world.text_changed(&uri);
                 world.touch(&uri);
             }
             problem
@@ -256,12 +264,13 @@ impl LanguageServer for Server {
         {
             let mut world = self.shared.lock();
             if let Some(doc) = world.docs.close(&uri) {
-                world.host.close_file(&doc.path);
+                world.queue(HostOp::Close(uri.clone(), doc.path));
             }
             world.dirty.remove(&uri);
-            world.closed.insert(uri);
+            world.closed.insert(uri.clone());
             world.mark_all_dirty();
         }
+        self.shared.cache.forget(&uri);
         self.shared.changed.notify_one();
     }
 
@@ -278,12 +287,11 @@ impl LanguageServer for Server {
 
     async fn did_change_watched_files(&self, params: DidChangeWatchedFilesParams) {
         {
+            // The host ignores open files (the editor's text wins) and files
+            // no program reads.
+            let paths = params.changes.iter().map(|c| uri_to_path(&c.uri)).collect();
             let mut world = self.shared.lock();
-            for change in params.changes {
-                // The host ignores open files (the editor's text wins) and
-                // files no program reads.
-                world.host.file_changed_on_disk(&uri_to_path(&change.uri));
-            }
+            world.queue(HostOp::Disk(paths));
             world.mark_all_dirty();
         }
         self.shared.changed.notify_one();
@@ -303,7 +311,7 @@ impl LanguageServer for Server {
             let links = cx.snap.document_links(cx.file)?;
             Ok(links
                 .iter()
-                .filter_map(|l| convert::document_link(&cx.rope, l, cx.enc))
+                .filter_map(|l| convert::document_link(&cx.index, l, cx.enc))
                 .collect())
         });
         r.await
@@ -314,19 +322,21 @@ impl LanguageServer for Server {
         params: WorkspaceSymbolParams,
     ) -> Result<Option<WorkspaceSymbolResponse>> {
         // The open programs (the server knows no others).
-        let (snap, files, enc, open) = {
-            let world = self.shared.lock();
-            let files: Vec<_> = world
-                .docs
-                .iter()
-                .filter(|(_, d)| d.language == Language::Mimic)
-                .map(|(_, d)| d.file)
-                .collect();
-            (world.host.snapshot(), files, world.enc, world.open_ropes())
-        };
+        let enc = self.shared.lock().enc;
+        let shared = self.shared.clone();
         let query = params.query;
         let found = crate::world::blocking(move || {
-            let mut texts = convert::Texts::new(&snap, open);
+            let (snap, files) = {
+                let analysis = shared.sync();
+                let files: Vec<_> = analysis
+                    .open
+                    .values()
+                    .filter(|a| a.language == Language::Mimic)
+                    .map(|a| a.file)
+                    .collect();
+                (analysis.host.snapshot(), files)
+            };
+            let mut texts = convert::Texts::new(&snap, None);
             let mut out = Vec::new();
             for (file, symbol) in snap.workspace_symbols(&files, &query)? {
                 let loc = FileLoc::new(&mut texts, file, symbol.full_range, enc)?;
@@ -354,41 +364,43 @@ impl LanguageServer for Server {
     async fn hover(&self, params: HoverParams) -> Result<Option<Hover>> {
         let p = params.text_document_position_params;
         // An expression file's hover names the open programs that use it.
-        let (xpr, programs) = {
-            let world = self.shared.lock();
-            let xpr = world
-                .docs
-                .get(&p.text_document.uri)
-                .is_some_and(|d| d.language == Language::Xpr);
-            let programs: Vec<_> = world
-                .docs
-                .iter()
-                .filter(|(_, d)| xpr && d.language == Language::Mimic)
-                .map(|(_, d)| d.file)
-                .collect();
-            (xpr, programs)
-        };
+        let xpr = self
+            .shared
+            .lock()
+            .docs
+            .get(&p.text_document.uri)
+            .is_some_and(|d| d.language == Language::Xpr);
         let r = self.query("hover", &p.text_document.uri, move |cx| {
             let offset = cx.offset(p.position);
             let h = if xpr {
-                cx.snap.xpr_hover(cx.file, offset, &programs)?
+                cx.snap.xpr_hover(cx.file, offset, &cx.programs)?
             } else {
                 cx.snap.hover(cx.file, offset)?
             };
-            Ok(h.map(|h| convert::hover(&cx.rope, &h, cx.enc)))
+            Ok(h.map(|h| convert::hover(&cx.index, &h, cx.enc)))
         });
         Ok(r.await?.flatten())
     }
 
     async fn code_lens(&self, params: CodeLensParams) -> Result<Option<Vec<CodeLens>>> {
-        self.query("codeLens", &params.text_document.uri, |cx| {
+        let shared = self.shared.clone();
+        let r = self.query("codeLens", &params.text_document.uri, move |cx| {
+            if let Some(lenses) = shared.cache.lenses(&cx.uri, cx.revision) {
+                return Ok(lenses);
+            }
             let lenses = cx.snap.code_lenses(cx.file)?;
-            Ok(lenses
-                .iter()
-                .map(|l| convert::code_lens(&cx.rope, l, &cx.uri, cx.enc))
-                .collect())
-        })
-        .await
+            let lenses: Arc<Vec<CodeLens>> = Arc::new(
+                lenses
+                    .iter()
+                    .map(|l| convert::code_lens(&cx.index, l, &cx.uri, cx.enc))
+                    .collect(),
+            );
+            shared
+                .cache
+                .store_lenses(&cx.uri, cx.revision, lenses.clone());
+            Ok(lenses)
+        });
+        Ok(r.await?.map(Arc::unwrap_or_clone))
     }
 
     async fn inlay_hint(&self, params: InlayHintParams) -> Result<Option<Vec<InlayHint>>> {
@@ -399,10 +411,10 @@ impl LanguageServer for Server {
             }
             let hints = cx
                 .snap
-                .inlay_hints(cx.file, convert::offset_range(&cx.rope, range, cx.enc))?;
+                .inlay_hints(cx.file, convert::offset_range(&cx.index, range, cx.enc))?;
             Ok(hints
                 .iter()
-                .map(|h| convert::inlay_hint(&cx.rope, h, cx.enc))
+                .map(|h| convert::inlay_hint(&cx.index, h, cx.enc))
                 .collect())
         })
         .await
@@ -412,15 +424,38 @@ impl LanguageServer for Server {
         &self,
         params: SemanticTokensParams,
     ) -> Result<Option<SemanticTokensResult>> {
-        let r = self.query("semanticTokens/full", &params.text_document.uri, |cx| {
-            let tokens = cx.snap.semantic_tokens(cx.file)?;
-            Ok(convert::semantic_tokens(&cx.rope, tokens, cx.enc, None))
-        });
-        Ok(r.await?.map(|data| {
+        let r = self.tokens("semanticTokens/full", &params.text_document.uri);
+        Ok(r.await?.map(|t| {
             SemanticTokensResult::Tokens(SemanticTokens {
-                result_id: None,
-                data,
+                result_id: Some(t.result_id),
+                data: Arc::unwrap_or_clone(t.data),
             })
+        }))
+    }
+
+    async fn semantic_tokens_full_delta(
+        &self,
+        params: SemanticTokensDeltaParams,
+    ) -> Result<Option<SemanticTokensFullDeltaResult>> {
+        let uri = params.text_document.uri;
+        let before = self
+            .shared
+            .cache
+            .tokens(&uri)
+            .filter(|t| t.result_id == params.previous_result_id);
+        let Some(now) = self.tokens("semanticTokens/full/delta", &uri).await? else {
+            return Ok(None);
+        };
+        Ok(Some(match before {
+            Some(before) => SemanticTokensFullDeltaResult::TokensDelta(SemanticTokensDelta {
+                result_id: Some(now.result_id),
+                edits: convert::tokens_delta(&before.data, &now.data),
+            }),
+            // Not what the client has: everything.
+            None => SemanticTokensFullDeltaResult::Tokens(SemanticTokens {
+                result_id: Some(now.result_id),
+                data: Arc::unwrap_or_clone(now.data),
+            }),
         }))
     }
 
@@ -433,10 +468,10 @@ impl LanguageServer for Server {
             "semanticTokens/range",
             &params.text_document.uri,
             move |cx| {
-                let tokens = cx.snap.semantic_tokens(cx.file)?;
-                let within = convert::offset_range(&cx.rope, range, cx.enc);
+                let within = convert::offset_range(&cx.index, range, cx.enc);
+                let tokens = cx.snap.semantic_tokens_in(cx.file, within)?;
                 Ok(convert::semantic_tokens(
-                    &cx.rope,
+                    &cx.index,
                     tokens,
                     cx.enc,
                     Some(within),
@@ -457,7 +492,7 @@ impl LanguageServer for Server {
             let items = cx.snap.completions(cx.file, cx.offset(p.position))?;
             Ok(items
                 .iter()
-                .map(|c| convert::completion(&cx.rope, c, cx.caps.snippets, cx.enc))
+                .map(|c| convert::completion(&cx.index, c, cx.caps.snippets, cx.enc))
                 .collect())
         });
         Ok(r.await?.map(CompletionResponse::Array))
@@ -509,7 +544,7 @@ impl LanguageServer for Server {
                 .document_highlights(cx.file, cx.offset(p.position))?;
             Ok(hs
                 .iter()
-                .map(|h| convert::highlight(&cx.rope, h, cx.enc))
+                .map(|h| convert::highlight(&cx.index, h, cx.enc))
                 .collect())
         })
         .await
@@ -523,7 +558,7 @@ impl LanguageServer for Server {
             let answer = cx
                 .snap
                 .prepare_rename(cx.file, cx.offset(params.position))?;
-            Ok(answer.map(|r| convert::range(&cx.rope, r, cx.enc)))
+            Ok(answer.map(|r| convert::range(&cx.index, r, cx.enc)))
         });
         match r.await? {
             None => Ok(None),
@@ -558,7 +593,7 @@ impl LanguageServer for Server {
             let syms = cx.snap.document_symbols(cx.file)?;
             Ok(syms
                 .iter()
-                .map(|s| convert::document_symbol(&cx.rope, s, cx.enc))
+                .map(|s| convert::document_symbol(&cx.index, s, cx.enc))
                 .collect())
         });
         Ok(r.await?.map(DocumentSymbolResponse::Nested))
@@ -567,9 +602,10 @@ impl LanguageServer for Server {
     async fn folding_range(&self, params: FoldingRangeParams) -> Result<Option<Vec<FoldingRange>>> {
         self.query("foldingRange", &params.text_document.uri, |cx| {
             let folds = cx.snap.folding_ranges(cx.file)?;
+            let text = cx.snap.file_text(cx.file)?;
             Ok(folds
                 .iter()
-                .filter_map(|f| convert::folding_range(&cx.rope, f, cx.enc))
+                .filter_map(|f| convert::folding_range(&cx.index, &text, f, cx.enc))
                 .collect())
         })
         .await
@@ -587,7 +623,12 @@ impl LanguageServer for Server {
                 .iter()
                 .enumerate()
                 .map(|(i, p)| {
-                    convert::selection_range(&cx.rope, ranges.get(i).map_or(&[], |v| v), *p, cx.enc)
+                    convert::selection_range(
+                        &cx.index,
+                        ranges.get(i).map_or(&[], |v| v),
+                        *p,
+                        cx.enc,
+                    )
                 })
                 .collect())
         })
@@ -600,7 +641,7 @@ impl LanguageServer for Server {
             let edits = cx.snap.format(cx.file, &editor)?;
             Ok(edits.map(|es| {
                 es.iter()
-                    .map(|e| convert::text_edit(&cx.rope, e, cx.enc))
+                    .map(|e| convert::text_edit(&cx.index, e, cx.enc))
                     .collect()
             }))
         });
@@ -614,11 +655,11 @@ impl LanguageServer for Server {
         let range = params.range;
         let editor = editor_format(&params.options);
         let r = self.query("rangeFormatting", &params.text_document.uri, move |cx| {
-            let range = convert::offset_range(&cx.rope, range, cx.enc);
+            let range = convert::offset_range(&cx.index, range, cx.enc);
             let edits = cx.snap.format_range(cx.file, range, &editor)?;
             Ok(edits.map(|es| {
                 es.iter()
-                    .map(|e| convert::text_edit(&cx.rope, e, cx.enc))
+                    .map(|e| convert::text_edit(&cx.index, e, cx.enc))
                     .collect()
             }))
         });
@@ -630,7 +671,7 @@ impl LanguageServer for Server {
         let r = self.query("codeAction", &params.text_document.uri, move |cx| {
             let assists = cx
                 .snap
-                .code_actions(cx.file, convert::offset_range(&cx.rope, range, cx.enc))?;
+                .code_actions(cx.file, convert::offset_range(&cx.index, range, cx.enc))?;
             let mut out = Vec::with_capacity(assists.len());
             for a in assists {
                 let edits = convert::source_change(&mut cx.texts, &a.change, cx.enc)?;

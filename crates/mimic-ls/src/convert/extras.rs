@@ -2,10 +2,10 @@
 //! the documentation links of diagnostic codes.
 
 use mimic_ide::{Code, DocumentSymbol};
-use ropey::Rope;
 use tower_lsp_server::ls_types::{self as lsp, Uri};
 
 use super::{Encoding, range};
+use mimic_ide::LineIndex;
 
 /// Signature help; parameter labels as offsets in UTF-16 units of the label.
 pub fn signature_help(h: &mimic_ide::SignatureHelp) -> lsp::SignatureHelp {
@@ -42,12 +42,12 @@ pub fn signature_help(h: &mimic_ide::SignatureHelp) -> lsp::SignatureHelp {
 
 /// A link to the file a `defxpr` names (`None` if its path makes no URI).
 pub fn document_link(
-    rope: &Rope,
+    index: &LineIndex,
     l: &mimic_ide::DocumentLink,
     enc: Encoding,
 ) -> Option<lsp::DocumentLink> {
     Some(lsp::DocumentLink {
-        range: range(rope, l.range, enc),
+        range: range(index, l.range, enc),
         target: Some(Uri::from_file_path(&l.target)?),
         tooltip: Some(l.target.display().to_string()),
         data: None,
