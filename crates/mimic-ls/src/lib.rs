@@ -5,7 +5,8 @@
 //! edits ([`documents`]), position encodings and type conversions
 //! ([`convert`]), client settings ([`config`]), capabilities ([`capabilities`]), the state and the off-thread
 //! queries ([`world`]), debounced diagnostics ([`diagnostics`]), commands
-//! ([`commands`]) and the `LanguageServer` glue ([`server`]).
+//! ([`commands`]), the `LanguageServer` glue ([`server`]) and the input's
+//! framing and validation before tower-lsp-server sees it ([`transport`]).
 
 pub mod capabilities;
 pub mod commands;
@@ -15,6 +16,7 @@ pub mod diagnostics;
 pub mod documents;
 pub mod preview;
 pub mod server;
+pub mod transport;
 pub mod world;
 
 /// The JSON-RPC error of a request that was valid but could not be
@@ -24,7 +26,7 @@ pub const REQUEST_FAILED: tower_lsp_server::jsonrpc::ErrorCode =
 
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::sync::atomic::Ordering;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::task::{Context, Poll};
 use std::time::Duration;
 
@@ -73,58 +75,232 @@ pub fn parse_args(args: &[String]) -> Result<Cli, String> {
 /// Stack size of the runtime's threads, which parse and analyse.
 pub const WORKER_STACK_SIZE: usize = 32 << 20;
 
+/// How long requests still running when the input ends may take to be
+/// answered before the server stops anyway.
+pub const DRAIN: Duration = Duration::from_secs(5);
+
+/// How long the output may take to drain after `exit`.
+pub const EXIT_DRAIN: Duration = Duration::from_millis(200);
+
+/// Bytes buffered in each in-memory pipe to and from tower-lsp-server.
+const PIPE_BYTES: usize = 1 << 16;
+
+/// Messages waiting to be written to the client.
+const OUTPUT_QUEUE: usize = 64;
+
+/// How a [`serve`] ended.
+#[derive(Debug, PartialEq, Eq)]
+pub enum Ended {
+    /// An `exit` notification arrived.
+    Exit,
+    /// The input ended.
+    EndOfInput,
+    /// A message announced more than [`transport::MAX_MESSAGE_BYTES`]; the
+    /// input was not read further.
+    TooLarge,
+    /// Reading the input or writing the output failed.
+    Io,
+    /// The runtime could not be started.
+    NoRuntime,
+}
+
 /// Serves LSP over stdin/stdout until `exit` (or the end of input). Exit
-/// code 0 after `shutdown`, 1 without.
+/// code 0 after `shutdown`, 1 without (or after an oversized message).
 pub fn run_stdio() -> ExitCode {
+    let mut shared = world::Shared::default();
+    shared.panic_on = std::env::var("MIMIC_LS_TEST_PANIC").ok();
+    let shared = Arc::new(shared);
+    let ended = serve(
+        tokio::io::stdin(),
+        tokio::io::stdout(),
+        shared.clone(),
+        transport::stderr_log(),
+    );
+    let clean = shared.shutdown.load(Ordering::SeqCst);
+    if clean && matches!(ended, Ended::Exit | Ended::EndOfInput) {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
+
+/// Serves one LSP session: reads messages from `input` (see [`transport`]:
+/// framing and validation before tower-lsp-server), writes answers and
+/// notifications to `output`, and returns once `exit` arrived or the input
+/// ended and the answers are written (within [`DRAIN`]).
+///
+/// The session runs on a runtime of its own, shut down on return: every
+/// task it started (diagnostics, previews, requests to the client) ends with
+/// it and its threads exit, so a process may serve many sessions in turn.
+/// `log` receives the transport's complaints (the server's stderr).
+pub fn serve<I, O>(input: I, output: O, shared: Arc<world::Shared>, log: transport::Log) -> Ended
+where
+    I: tokio::io::AsyncRead + Unpin + Send + 'static,
+    O: tokio::io::AsyncWrite + Unpin + Send + 'static,
+{
     let runtime = match tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         // Analysis recurses once per nesting level (bounded by the parser's
         // and the expansion's limits); give every worker room for the
         // deepest program even in a debug build.
         .thread_stack_size(WORKER_STACK_SIZE)
+        .thread_name("mimic-ls")
         .build()
     {
         Ok(rt) => rt,
         Err(e) => {
-            eprintln!("mimic-ls: cannot start the runtime: {e}");
-            return ExitCode::FAILURE;
+            log(&format!("cannot start the runtime: {e}"));
+            return Ended::NoRuntime;
         }
     };
-    let mut shared = world::Shared::default();
-    shared.panic_on = std::env::var("MIMIC_LS_TEST_PANIC").ok();
-    let shared = Arc::new(shared);
+    let ended = runtime.block_on(session(input, output, shared, log));
+    // Tasks still waiting (on a client that never answers, on a stdin read)
+    // are dropped; blocking queries finish on their own and their threads
+    // exit.
+    runtime.shutdown_background();
+    ended
+}
+
+/// The tasks of one session: the transport's reader (client → validated
+/// messages → tower-lsp-server), tower-lsp-server, and the writer (its
+/// output and the transport's error answers → client).
+async fn session<I, O>(
+    input: I,
+    output: O,
+    shared: Arc<world::Shared>,
+    log: transport::Log,
+) -> Ended
+where
+    I: tokio::io::AsyncRead + Unpin + Send + 'static,
+    O: tokio::io::AsyncWrite + Unpin + Send + 'static,
+{
+    let (to_lsp, lsp_input) = tokio::io::duplex(PIPE_BYTES);
+    let (lsp_output, from_lsp) = tokio::io::duplex(PIPE_BYTES);
+    let (out, out_rx) = tokio::sync::mpsc::channel(OUTPUT_QUEUE);
     let for_service = shared.clone();
-    runtime.block_on(async move {
-        let watch = for_service.clone();
-        let (service, socket) = LspService::build(move |client| {
-            tokio::spawn(diagnostics::run(client.clone(), for_service.clone()));
-            server::Server::new(client, for_service)
-        })
-        .custom_method(preview::CURSOR, server::Server::preview_cursor)
-        .finish();
-        let service = Watch {
-            inner: service,
-            shared: watch.clone(),
-        };
-        let serve = Server::new(tokio::io::stdin(), tokio::io::stdout(), socket).serve(service);
-        tokio::pin!(serve);
-        tokio::select! {
-            () = &mut serve => {}
-            () = watch.exited.notified() => {
-                // Handlers still waiting for the client (a request it never
-                // answered) would keep `serve` alive: give the output a moment
-                // to drain, then stop.
-                let _ = tokio::time::timeout(Duration::from_millis(200), serve).await;
+    let (service, socket) = LspService::build(move |client| {
+        tokio::spawn(diagnostics::run(client.clone(), for_service.clone()));
+        server::Server::new(client, for_service)
+    })
+    .custom_method(preview::CURSOR, server::Server::preview_cursor)
+    .finish();
+    let exit = Arc::new(AtomicBool::new(false));
+    let service = Watch {
+        inner: service,
+        shared: shared.clone(),
+        exit: exit.clone(),
+    };
+    let mut lsp = tokio::spawn(Server::new(lsp_input, lsp_output, socket).serve(service));
+    let writer = tokio::spawn(write_output(output, out_rx, log.clone()));
+    tokio::spawn(pump_output(from_lsp, out.clone(), log.clone()));
+    let mut reader = tokio::spawn(read_input(input, to_lsp, out, log));
+    let (ended, drain, lsp_done) = tokio::select! {
+        read = &mut reader => (read.unwrap_or(Ended::Io), DRAIN, false),
+        _ = &mut lsp => {
+            if exit.load(Ordering::SeqCst) {
+                (Ended::Exit, EXIT_DRAIN, true)
+            } else {
+                // tower-lsp-server saw the end of its input: the reader ended.
+                let read = tokio::time::timeout(EXIT_DRAIN, &mut reader).await;
+                (read.ok().and_then(Result::ok).unwrap_or(Ended::Io), DRAIN, true)
             }
         }
-    });
-    let clean = shared.shutdown.load(Ordering::SeqCst);
-    // Background tasks (diagnostics, blocking queries) are not waited for.
-    runtime.shutdown_background();
-    if clean {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
+        () = shared.exited.notified() => (Ended::Exit, EXIT_DRAIN, false),
+    };
+    // Handlers still waiting for the client (a request it never answered)
+    // would keep tower-lsp-server alive: give it a moment, then stop.
+    if !lsp_done && tokio::time::timeout(drain, &mut lsp).await.is_err() {
+        lsp.abort();
+    }
+    reader.abort();
+    // The writer ends once tower-lsp-server's output is pumped through and
+    // the reader is gone; a client that stopped reading cannot hold it.
+    let _ = tokio::time::timeout(drain, writer).await;
+    ended
+}
+
+/// Reads the client's messages, answers the invalid ones and passes the
+/// others on to tower-lsp-server.
+async fn read_input<I: tokio::io::AsyncRead + Unpin>(
+    input: I,
+    mut to_lsp: tokio::io::DuplexStream,
+    out: tokio::sync::mpsc::Sender<Vec<u8>>,
+    log: transport::Log,
+) -> Ended {
+    use tokio::io::AsyncWriteExt;
+    let mut frames = transport::FrameReader::new(input, log.clone());
+    loop {
+        let body = match frames.next().await {
+            Ok(body) => body,
+            Err(transport::Stop::End) => return Ended::EndOfInput,
+            Err(transport::Stop::TooLarge(length)) => {
+                log(&format!(
+                    "a message announces Content-Length: {length}, more than the limit of {} MiB; \
+                     the input cannot be followed past it, stopping",
+                    transport::MAX_MESSAGE_BYTES >> 20
+                ));
+                return Ended::TooLarge;
+            }
+            Err(transport::Stop::Io(e)) => {
+                log(&format!("cannot read the input: {e}"));
+                return Ended::Io;
+            }
+        };
+        match transport::classify(&body) {
+            transport::Verdict::Forward => {
+                let header = format!("Content-Length: {}\r\n\r\n", body.len());
+                let sent = async {
+                    to_lsp.write_all(header.as_bytes()).await?;
+                    to_lsp.write_all(&body).await
+                };
+                if sent.await.is_err() {
+                    // tower-lsp-server stopped reading (after `exit`).
+                    return Ended::Exit;
+                }
+            }
+            transport::Verdict::Reply(answer, why) => {
+                log(&format!("refused a message: {why}"));
+                if out.send(answer).await.is_err() {
+                    return Ended::Io;
+                }
+            }
+            transport::Verdict::Drop(why) => log(&why),
+        }
+    }
+}
+
+/// Passes tower-lsp-server's messages on to the writer.
+async fn pump_output(
+    from_lsp: tokio::io::DuplexStream,
+    out: tokio::sync::mpsc::Sender<Vec<u8>>,
+    log: transport::Log,
+) {
+    let mut frames = transport::FrameReader::new(from_lsp, log);
+    while let Ok(body) = frames.next().await {
+        if out.send(body).await.is_err() {
+            return;
+        }
+    }
+}
+
+/// Writes messages to the client, one whole frame at a time.
+async fn write_output<O: tokio::io::AsyncWrite + Unpin>(
+    mut output: O,
+    mut messages: tokio::sync::mpsc::Receiver<Vec<u8>>,
+    log: transport::Log,
+) {
+    use tokio::io::AsyncWriteExt;
+    while let Some(body) = messages.recv().await {
+        let mut frame = format!("Content-Length: {}\r\n\r\n", body.len()).into_bytes();
+        frame.extend_from_slice(&body);
+        let written = async {
+            output.write_all(&frame).await?;
+            output.flush().await
+        };
+        if let Err(e) = written.await {
+            log(&format!("cannot write to the client: {e}"));
+            return;
+        }
     }
 }
 
@@ -133,6 +309,8 @@ pub fn run_stdio() -> ExitCode {
 struct Watch<S> {
     inner: S,
     shared: Arc<world::Shared>,
+    /// Set when `exit` arrives.
+    exit: Arc<AtomicBool>,
 }
 
 impl<S: tower_service::Service<Request>> tower_service::Service<Request> for Watch<S> {
@@ -147,7 +325,10 @@ impl<S: tower_service::Service<Request>> tower_service::Service<Request> for Wat
     fn call(&mut self, req: Request) -> Self::Future {
         match req.method() {
             "shutdown" => self.shared.shutdown.store(true, Ordering::SeqCst),
-            "exit" => self.shared.exited.notify_one(),
+            "exit" => {
+                self.exit.store(true, Ordering::SeqCst);
+                self.shared.exited.notify_one();
+            }
             _ => {}
         }
         self.inner.call(req)

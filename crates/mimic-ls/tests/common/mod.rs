@@ -27,6 +27,9 @@ pub struct Client {
     pub notifications: Vec<(Instant, Value)>,
     /// Requests the server sent to the client (already answered).
     pub server_requests: Vec<Value>,
+    /// Responses whose `id` is not an integer (`null` for a message the
+    /// server could not read), in arrival order.
+    pub unmatched: Vec<Value>,
     /// What `workspace/configuration` answers for the `mimic` section.
     pub config: Value,
     /// The server's stderr, collected by a thread.
@@ -109,6 +112,7 @@ impl Client {
             responses: HashMap::new(),
             notifications: Vec::new(),
             server_requests: Vec::new(),
+            unmatched: Vec::new(),
             config: json!({}),
             stderr,
         }
@@ -120,6 +124,33 @@ impl Client {
         let stdin = self.stdin.as_mut().expect("stdin open");
         write!(stdin, "Content-Length: {}\r\n\r\n{body}", body.len()).expect("write");
         stdin.flush().expect("flush");
+    }
+
+    /// Sends bytes as they are (for broken input).
+    pub fn send_raw(&mut self, bytes: &[u8]) {
+        let stdin = self.stdin.as_mut().expect("stdin open");
+        stdin.write_all(bytes).expect("write");
+        stdin.flush().expect("flush");
+    }
+
+    /// Waits until `n` responses with a non-integer `id` have arrived.
+    pub fn wait_unmatched(&mut self, n: usize, timeout: Duration) -> Vec<Value> {
+        let deadline = Instant::now() + timeout;
+        while self.unmatched.len() < n {
+            if !self.pump(deadline) && Instant::now() >= deadline {
+                panic!(
+                    "{} of {n} answers with id null; stderr:\n{}",
+                    self.unmatched.len(),
+                    self.stderr()
+                );
+            }
+        }
+        self.unmatched.clone()
+    }
+
+    /// Closes the server's stdin.
+    pub fn close_stdin(&mut self) {
+        self.stdin = None;
     }
 
     /// Sends a notification.
@@ -150,11 +181,12 @@ impl Client {
         let has_method = msg.get("method").is_some();
         match msg.get("id").cloned() {
             Some(id) if has_method => self.answer_server_request(id, msg),
-            Some(id) => {
-                if let Some(n) = id.as_i64() {
+            Some(id) => match id.as_i64() {
+                Some(n) => {
                     self.responses.insert(n, (at, msg));
                 }
-            }
+                None => self.unmatched.push(msg),
+            },
             None => self.notifications.push((at, msg)),
         }
         true
