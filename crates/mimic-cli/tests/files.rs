@@ -479,3 +479,41 @@ fn compile_to_a_fifo_writes_to_it() {
 }
 
 use std::os::unix::fs::FileTypeExt;
+
+#[test]
+fn import_of_a_take_that_is_a_fifo_or_too_large_fails_at_once() {
+    let project = Project::new();
+    mkfifo(&project.root.join("take.csv"));
+    let run = project.mimic(&["import", "livelink", "take.csv"]);
+    assert_eq!(run.code, Some(2), "{run:?}");
+    assert!(
+        run.stderr
+            .contains("cannot read `take.csv`: not a regular file (a named pipe (FIFO))"),
+        "{}",
+        run.stderr
+    );
+    let take =
+        "Timecode,BlendShapeCount,HeadYaw\n00:00:00:00.000,61,0.3\n00:00:00:01.000,61,-0.2\n";
+    project.write("small.csv", take);
+    let run = project.mimic(&["import", "livelink", "small.csv", "--max-file-bytes", "20"]);
+    assert_eq!(run.code, Some(2), "{run:?}");
+    assert!(
+        run.stderr.contains(&format!(
+            "cannot read `small.csv`: the file has {} bytes, more than the limit of 20 bytes; \
+             raise the limit with --max-file-bytes",
+            take.len()
+        )),
+        "{}",
+        run.stderr
+    );
+    let run = project.mimic(&[
+        "import",
+        "livelink",
+        "small.csv",
+        "--rate",
+        "60",
+        "-o",
+        "t.mimic",
+    ]);
+    assert_eq!(run.code, Some(0), "{run:?}");
+}

@@ -204,6 +204,13 @@ pub fn read_regular_text(path: &Path, max_bytes: u64) -> Result<String, ReadErro
     read_with(path, max_bytes, false)
 }
 
+/// The bytes of `path` if it is a regular file of at most `max_bytes`
+/// bytes, wherever it is, checked and opened as [`read_regular_text`] does:
+/// for data files a person names on the command line (a take, a model).
+pub fn read_regular_bytes(path: &Path, max_bytes: u64) -> Result<Vec<u8>, ReadError> {
+    read_bytes_with(path, max_bytes, false)
+}
+
 /// [`read_regular_text`] of a canonical path, refusing a symbolic link that
 /// appeared since it was resolved.
 fn read_no_follow(canonical: &Path, max_bytes: u64) -> Result<String, ReadError> {
@@ -211,6 +218,13 @@ fn read_no_follow(canonical: &Path, max_bytes: u64) -> Result<String, ReadError>
 }
 
 fn read_with(path: &Path, max_bytes: u64, no_follow: bool) -> Result<String, ReadError> {
+    let bytes = read_bytes_with(path, max_bytes, no_follow)?;
+    String::from_utf8(bytes).map_err(|e| ReadError::NotUtf8 {
+        offset: e.utf8_error().valid_up_to(),
+    })
+}
+
+fn read_bytes_with(path: &Path, max_bytes: u64, no_follow: bool) -> Result<Vec<u8>, ReadError> {
     let before = std::fs::metadata(path).map_err(|e| ReadError::from_io(&e))?;
     if !before.is_file() {
         return Err(ReadError::NotRegular(FileKind::of(before.file_type())));
@@ -238,9 +252,7 @@ fn read_with(path: &Path, max_bytes: u64, no_follow: bool) -> Result<String, Rea
             max: max_bytes,
         });
     }
-    String::from_utf8(bytes).map_err(|e| ReadError::NotUtf8 {
-        offset: e.utf8_error().valid_up_to(),
-    })
+    Ok(bytes)
 }
 
 #[cfg(unix)]

@@ -91,6 +91,34 @@ fn a_fifo_is_refused_without_blocking() {
         within_10s(move || read_regular_text(&path, 1 << 20)),
         Err(ReadError::NotRegular(FileKind::Fifo))
     );
+    let path = fifo.clone();
+    assert_eq!(
+        within_10s(move || read_regular_bytes(&path, 1 << 20)),
+        Err(ReadError::NotRegular(FileKind::Fifo))
+    );
+}
+
+#[test]
+fn bytes_are_read_as_they_are_within_the_limit() {
+    let project = Project::new();
+    let path = project.root.join("take.bin");
+    std::fs::write(&path, b"\xff\x00abc").expect("write");
+    assert_eq!(read_regular_bytes(&path, 5), Ok(b"\xff\x00abc".to_vec()));
+    assert_eq!(
+        read_regular_bytes(&path, 4),
+        Err(ReadError::TooLarge {
+            size: Some(5),
+            max: 4
+        })
+    );
+    assert_eq!(
+        read_regular_text(&path, 5),
+        Err(ReadError::NotUtf8 { offset: 0 })
+    );
+    assert_eq!(
+        read_regular_bytes(&project.root.join("nope"), 5),
+        Err(ReadError::Missing)
+    );
 }
 
 #[test]

@@ -41,7 +41,14 @@ pub struct Args {
     /// The profile whose parameters the columns become (default: mimic.toml's, else arkit).
     #[arg(long, value_name = "NAME")]
     pub profile: Option<String>,
+    /// The largest take read, in bytes [default: 268435456 (256 MiB)].
+    #[arg(long, value_name = "N")]
+    pub max_file_bytes: Option<u64>,
 }
+
+/// The largest take read by default: 256 MiB, two hours at 60 fps with every
+/// ARKit column (a take is data, larger than the 16 MiB programs may be).
+pub const MAX_TAKE_BYTES: u64 = 256 << 20;
 
 /// The project's canonical layout for a program's text.
 fn format_program(text: &str) -> Option<String> {
@@ -98,9 +105,13 @@ pub fn run(args: &Args) -> Exit {
     if let Err(error) = config.select_profile(&profile) {
         return usage(error.message);
     }
-    let file = match std::fs::File::open(&args.file) {
-        Ok(file) => file,
-        Err(e) => return usage(format!("cannot read `{}`: {e}", args.file.display())),
+    // A take is named by the person, so it needs no grant; it is read as
+    // program files are (spec §4): a regular file, opened without blocking,
+    // of bounded size.
+    let max_bytes = args.max_file_bytes.unwrap_or(MAX_TAKE_BYTES);
+    let take = match mimic_files::read_regular_bytes(&args.file, max_bytes) {
+        Ok(bytes) => bytes,
+        Err(error) => return usage(crate::source::describe(&args.file, &error)),
     };
     let options = ImportOptions {
         rate,
@@ -110,7 +121,7 @@ pub fn run(args: &Args) -> Exit {
             .file_name()
             .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
     };
-    let imported = match import_livelink(std::io::BufReader::new(file), &config, &options) {
+    let imported = match import_livelink(take.as_slice(), &config, &options) {
         Ok(imported) => imported,
         Err(error) => {
             let place = match error.line {
