@@ -199,6 +199,13 @@ impl<R: AsyncRead + Unpin> FrameReader<R> {
             if name.is_empty() || !name.iter().all(|&b| is_token(b)) {
                 return Ok(Header::Garbage);
             }
+            // Bytes glued to the front of a header (`x-Content-Length: 5`,
+            // `a: bContent-Length: 5`) are garbage before it, not a header of
+            // their own: skip them and read the header.
+            let inner = find_header(line).is_some_and(|at| at > 0) || find_header(rest).is_some();
+            if inner {
+                return Ok(Header::Garbage);
+            }
             if name.eq_ignore_ascii_case(CONTENT_LENGTH) {
                 match &value {
                     Some(old) if old != rest => {

@@ -249,3 +249,20 @@ fn malformed_responses_are_dropped_without_an_answer() {
         );
     }
 }
+
+#[test]
+fn garbage_glued_to_a_header_is_skipped_and_the_header_read() {
+    for garbage in ["-", "x", "a: b", "Content-Length: x"] {
+        let input = format!("{}{garbage}{}", frame("1"), frame("2"));
+        let (bodies, log, _) = read_all(input.as_bytes());
+        assert_eq!(bodies, ["1", "2"], "{garbage}");
+        assert_eq!(
+            log,
+            [format!(
+                "skipped {} bytes of input that are not a message: `{garbage}`",
+                garbage.len()
+            )],
+            "{garbage}"
+        );
+    }
+}
