@@ -1,5 +1,5 @@
 //! Fuzzes the language server's JSON-RPC input in process (`mimic_ls::serve`
-//! on in-memory streams): a session opens with `initialize` and a document,
+//! on in-memory streams, one session per input): a session opens with `initialize` and a document,
 //! then comes a random mix of valid messages (edits, every request at random
 //! and out-of-range positions, requests on closed documents, cancellations,
 //! configuration changes, unknown methods) and broken ones (bad headers,
@@ -302,25 +302,30 @@ fn messages(mut output: &[u8]) -> Vec<Value> {
 
 fuzz_target!(|pieces: Vec<Piece>| {
     let (input, oversized) = session(&pieces);
+    let (mut client_in, server_in) = tokio::io::duplex(1 << 16);
+    let (server_out, mut client_out) = tokio::io::duplex(1 << 16);
+    let shared = Arc::new(mimic_ls::world::Shared::default());
+    let quiet: mimic_ls::transport::Log = Arc::new(|_| {});
+    // The server runs on its own runtime (and threads); it must stop on its own.
+    let (done, ended) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = done.send(mimic_ls::serve(server_in, server_out, shared, quiet));
+    });
     let runtime = tokio::runtime::Builder::new_current_thread()
         .enable_all()
         .build()
         .expect("a runtime");
     let output = runtime.block_on(async move {
-        let (mut client_in, server_in) = tokio::io::duplex(1 << 16);
-        let (server_out, mut client_out) = tokio::io::duplex(1 << 16);
-        let shared = Arc::new(mimic_ls::world::Shared::new(mimic_ls::WORKER_STACK_SIZE));
-        let server = tokio::spawn(mimic_ls::serve(server_in, server_out, shared));
         let (seen, mut seen_rx) = tokio::sync::watch::channel(false);
         let reader = tokio::spawn(async move {
             let mut all = Vec::new();
             let mut buf = vec![0; 1 << 16];
+            let marker = format!("\"id\":{FINAL_HOVER}");
             loop {
                 match client_out.read(&mut buf).await {
                     Ok(0) | Err(_) => break,
                     Ok(n) => {
                         all.extend_from_slice(&buf[..n]);
-                        let marker = format!("\"id\":{FINAL_HOVER}");
                         if all.windows(marker.len()).any(|w| w == marker.as_bytes()) {
                             let _ = seen.send(true);
                         }
@@ -343,11 +348,12 @@ fuzz_target!(|pieces: Vec<Piece>| {
                 .await;
         }
         drop(client_in);
-        let done = tokio::time::timeout(Duration::from_secs(20), server).await;
-        assert!(done.is_ok(), "the server did not stop within 20 s of the end of its input");
-        reader.await.expect("the reader")
+        let output = tokio::time::timeout(Duration::from_secs(20), reader).await;
+        output.expect("the server's output ends").expect("the reader")
     });
     runtime.shutdown_background();
+    let ended = ended.recv_timeout(Duration::from_secs(20));
+    assert!(ended.is_ok(), "the server did not stop within 20 s of the end of its input");
     for reply in messages(&output) {
         if let Some(error) = reply.get("error") {
             assert_ne!(
