@@ -335,7 +335,7 @@ fn export(
     Ok(match write_atomically(&path, &bytes) {
         Ok(()) => Outcome::Value(json!({ "written": path.display().to_string() })),
         Err(e) => Outcome::Failed(jsonrpc::Error {
-            code: ErrorCode::ServerError(-32803),
+            code: crate::REQUEST_FAILED,
             message: format!("mimic.compile: cannot write {}: {e}", path.display()).into(),
             data: None,
         }),

@@ -11,15 +11,13 @@
 
 use std::collections::HashMap;
 
+use mimic_ide::Code;
 use tower_lsp_server::ls_types::{
     Diagnostic, DiagnosticRelatedInformation, Location, NumberOrString, Position, Range, Uri,
 };
 
 /// The file name of a project file.
 const PROJECT_FILE: &str = "mimic.toml";
-
-/// The code of configuration errors.
-const CONFIG_ERROR: &str = "E0701";
 
 /// Whether `uri` names a project file.
 pub fn is_project_file(uri: &Uri) -> bool {
@@ -31,7 +29,10 @@ pub fn is_project_file(uri: &Uri) -> bool {
 }
 
 fn is_config_error(d: &Diagnostic) -> bool {
-    d.code == Some(NumberOrString::String(CONFIG_ERROR.to_owned()))
+    d.code
+        == Some(NumberOrString::String(
+            Code::ConfigError.as_str().to_owned(),
+        ))
 }
 
 /// The project file a program's diagnostic is about, if it is E0701 with
