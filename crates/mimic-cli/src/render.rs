@@ -123,12 +123,7 @@ pub fn render(file_name: &str, source: &str, diagnostics: &[Diagnostic], color: 
 
 /// Prints `diagnostics` to standard error, coloured when it is a terminal.
 pub fn emit(file_name: &str, source: &str, diagnostics: &[Diagnostic]) -> std::io::Result<()> {
-    let choice = if use_color(std::io::stderr().is_terminal()) {
-        ColorChoice::Auto
-    } else {
-        ColorChoice::Never
-    };
-    let stream = StandardStream::stderr(choice);
+    let stream = stderr_stream();
     let mut lock = stream.lock();
     write_diagnostics(&mut lock, file_name, source, diagnostics)?;
     lock.flush()
@@ -145,13 +140,18 @@ pub fn emit_coded_error(code: mimic_syntax::Code, message: &str) {
     emit_error_line(Some(code), message);
 }
 
-fn emit_error_line(code: Option<mimic_syntax::Code>, message: &str) {
+/// Standard error, coloured when it is a terminal (see [`use_color`]).
+fn stderr_stream() -> StandardStream {
     let choice = if use_color(std::io::stderr().is_terminal()) {
         ColorChoice::Auto
     } else {
         ColorChoice::Never
     };
-    let stream = StandardStream::stderr(choice);
+    StandardStream::stderr(choice)
+}
+
+fn emit_error_line(code: Option<mimic_syntax::Code>, message: &str) {
+    let stream = stderr_stream();
     let mut lock = stream.lock();
     let mut bold_red = codespan_reporting::term::termcolor::ColorSpec::new();
     bold_red
