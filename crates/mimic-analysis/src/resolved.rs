@@ -248,6 +248,23 @@ impl AtomicAction {
         }
     }
 
+    /// A fade's phase edges: the ends of its fade in, its hold and its
+    /// fade out (`a+I`, `a+I+H`, `a+I+H+O`); `None` for other curves.
+    pub fn fade_edges(&self) -> Option<[Time; 3]> {
+        let Curve::Fade {
+            fade_in,
+            hold,
+            fade_out,
+            ..
+        } = &self.curve
+        else {
+            return None;
+        };
+        let p1 = self.start.saturating_add(*fade_in);
+        let p2 = p1.saturating_add(*hold);
+        Some([p1, p2, p2.saturating_add(*fade_out)])
+    }
+
     /// The intrinsic duration `D = end − start`.
     pub fn duration(&self) -> Time {
         self.end.saturating_sub(self.start)

@@ -489,16 +489,9 @@ impl Model {
 fn breakpoints(action: &AtomicAction) -> Vec<f64> {
     let a = action.start;
     match &action.curve {
-        Curve::Fade {
-            fade_in,
-            hold,
-            fade_out,
-            ..
-        } => {
-            let t1 = a.saturating_add(*fade_in);
-            let t2 = t1.saturating_add(*hold);
-            vec![secs(t1), secs(t2), secs(t2.saturating_add(*fade_out))]
-        }
+        Curve::Fade { .. } => action
+            .fade_edges()
+            .map_or_else(Vec::new, |edges| edges.map(secs).to_vec()),
         Curve::Keyframes { times, .. } => {
             times.iter().map(|t| secs(a.saturating_add(*t))).collect()
         }

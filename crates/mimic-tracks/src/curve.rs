@@ -37,17 +37,9 @@ pub fn evaluate(action: &AtomicAction, t: Time, side: Side) -> f64 {
     let a = action.start;
     match &action.curve {
         Curve::Fade {
-            from,
-            value,
-            to,
-            fade_in,
-            hold,
-            fade_out,
-            ..
+            from, value, to, ..
         } => {
-            let p1 = a.saturating_add(*fade_in);
-            let p2 = p1.saturating_add(*hold);
-            let p3 = p2.saturating_add(*fade_out);
+            let [p1, p2, p3] = action.fade_edges().unwrap_or([a; 3]);
             if in_piece(a, p1, t, side) {
                 ramp(action.shape, *from, *value, a, p1, t)
             } else if in_piece(p1, p2, t, side) {

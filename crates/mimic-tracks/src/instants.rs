@@ -375,10 +375,10 @@ fn breakpoints(action: &AtomicAction, out: &mut Vec<Time>) {
         out.push(active_end);
     }
     match &action.curve {
-        Curve::Fade { fade_in, hold, .. } => {
-            let p1 = a.saturating_add(*fade_in);
+        Curve::Fade { .. } => {
+            let [p1, p2, _] = action.fade_edges().unwrap_or([a; 3]);
             out.push(p1);
-            out.push(p1.saturating_add(*hold));
+            out.push(p2);
         }
         Curve::Keyframes { times, .. } => {
             out.extend(times.iter().map(|&k| a.saturating_add(k)));

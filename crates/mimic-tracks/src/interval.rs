@@ -47,18 +47,10 @@ impl Term<'_> {
     fn of(action: &AtomicAction, t: Time) -> (Term<'_>, Time) {
         match &action.curve {
             Curve::Fade {
-                from,
-                value,
-                to,
-                fade_in,
-                hold,
-                fade_out,
-                ..
+                from, value, to, ..
             } => {
                 let a = action.start;
-                let p1 = a.saturating_add(*fade_in);
-                let p2 = p1.saturating_add(*hold);
-                let p3 = p2.saturating_add(*fade_out);
+                let [p1, p2, p3] = action.fade_edges().unwrap_or([a; 3]);
                 let ramp = |x: f64, y: f64, t0: Time, t1: Time| Term::Ramp {
                     shape: action.shape,
                     x,
