@@ -109,6 +109,9 @@ pub struct ItemSourceMap {
     pub nodes: ArenaMap<NodeId, (Anchor, Anchor)>,
     /// The name of each use.
     pub use_names: ArenaMap<NodeId, (Anchor, Anchor)>,
+    /// The alignment parameter (`left` or `right`, name and value) of each
+    /// node that has one.
+    pub aligns: ArenaMap<NodeId, (Anchor, Anchor)>,
     /// The syntax node (anchors and kind) each node was lowered from, in
     /// pre-order, so sorted by start; a group action and its bracketed
     /// group both map to its node.

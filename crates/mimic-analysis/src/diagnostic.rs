@@ -239,6 +239,16 @@ fn quote(text: &str) -> String {
     out
 }
 
+/// Which part of its node a [`NodeDiagnostic`] underlines.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub enum NodePart {
+    /// The whole node.
+    #[default]
+    Whole,
+    /// Its `left` or `right` parameter (the whole node when it has none).
+    Align,
+}
+
 /// A diagnostic of a position-free stage, placed at a node (`At` is a
 /// [`SourceRef`], or a node of the item being laid out); the source map
 /// gives its range.
@@ -246,6 +256,8 @@ fn quote(text: &str) -> String {
 pub struct NodeDiagnostic<At = SourceRef> {
     /// The node it is about.
     pub at: At,
+    /// The part of the node it underlines.
+    pub part: NodePart,
     /// The stable code.
     pub code: Code,
     /// What is wrong and what to do.
@@ -259,10 +271,17 @@ impl<At> NodeDiagnostic<At> {
     pub fn new(code: Code, at: At, message: impl Into<String>) -> Self {
         NodeDiagnostic {
             at,
+            part: NodePart::Whole,
             code,
             message: message.into(),
             help: None,
         }
+    }
+
+    /// Underlines `part` of the node rather than all of it.
+    pub fn on_part(mut self, part: NodePart) -> Self {
+        self.part = part;
+        self
     }
 
     /// Adds a suggestion.
@@ -275,6 +294,7 @@ impl<At> NodeDiagnostic<At> {
     pub fn map_at<B>(self, f: impl FnOnce(At) -> B) -> NodeDiagnostic<B> {
         NodeDiagnostic {
             at: f(self.at),
+            part: self.part,
             code: self.code,
             message: self.message,
             help: self.help,

@@ -43,7 +43,9 @@ use mimic_syntax::Parse;
 
 pub use anchor::TokenTable;
 pub use config::Config;
-pub use diagnostic::{Code, Diagnostic, Fix, NodeDiagnostic, ParamFill, Related, Severity};
+pub use diagnostic::{
+    Code, Diagnostic, Fix, NodeDiagnostic, NodePart, ParamFill, Related, Severity,
+};
 pub use files::{FsLoader, LoadError, ProfileLoader, ProjectLoader, ReadError, ReadPolicy};
 pub use item::{Item, ItemId, ItemKey, ItemKind, ItemTree};
 pub use lines::LineIndex;

@@ -93,6 +93,7 @@ pub fn lower_item(
                     .tokens
                     .anchor_range((start, node_range(group.syntax()).1));
                 let root = lowerer.lower_group(&group, params, range);
+                lowerer.note_align(root, list.as_ref());
                 lowerer.out.body.root = Some(root);
             }
         }
@@ -216,7 +217,23 @@ impl Lowerer<'_> {
         let slot = self.reserve(action.syntax().kind(), range);
         let id = self.lower_action_node(action, in_sequence, range);
         self.fill(slot, id);
+        self.note_align(id, action.params().as_ref());
         id
+    }
+
+    /// Records where the `left` or `right` of node `id` is written, for
+    /// the diagnostics about its start.
+    fn note_align(&mut self, id: NodeId, list: Option<&ast::ParamList>) {
+        let Some(param) = list.and_then(|list| {
+            list.params().find(|p| {
+                p.name()
+                    .is_some_and(|n| matches!(n.text(), "left" | "right"))
+            })
+        }) else {
+            return;
+        };
+        let anchors = self.tokens.anchor_range(node_range(param.syntax()));
+        self.out.source_map.aligns.insert(id, anchors);
     }
 
     fn lower_action_node(

@@ -12,7 +12,7 @@ use std::sync::Arc;
 use mimic_syntax::SyntaxKind;
 
 use crate::anchor::{Anchor, TokenTable};
-use crate::diagnostic::{Diagnostic, NodeDiagnostic};
+use crate::diagnostic::{Diagnostic, NodeDiagnostic, NodePart};
 use crate::item::{ItemId, item_index};
 use crate::lines::LineIndex;
 use crate::lower::{ItemSourceMap, NodeId};
@@ -84,6 +84,18 @@ impl SourceMap {
         })
     }
 
+    /// The file range of `part` of node `at` (the whole node when that
+    /// part is not written).
+    pub fn part_range(&self, at: SourceRef, part: NodePart) -> (u32, u32) {
+        let written = match part {
+            NodePart::Whole => None,
+            NodePart::Align => self
+                .item(at.item)
+                .and_then(|place| Some(place.range(*place.map.aligns.get(at.node)?))),
+        };
+        written.unwrap_or_else(|| self.node_range(at))
+    }
+
     /// The file range of the text an entry comes from.
     pub fn entry_range(&self, entry: &TimelineEntry) -> (u32, u32) {
         self.node_range(entry.source)
@@ -131,11 +143,15 @@ impl SourceMap {
 
     /// A diagnostic of a position-free stage, placed at its node.
     pub fn place_node(&self, diagnostic: &NodeDiagnostic) -> Diagnostic {
-        diagnostic.placed(self.node_range(diagnostic.at))
+        diagnostic.placed(self.part_range(diagnostic.at, diagnostic.part))
     }
 
     /// A diagnostic placed at a node, if any (else at the file's start).
     pub fn place_at(&self, diagnostic: &NodeDiagnostic<Option<SourceRef>>) -> Diagnostic {
-        diagnostic.placed(diagnostic.at.map_or((0, 0), |at| self.node_range(at)))
+        diagnostic.placed(
+            diagnostic
+                .at
+                .map_or((0, 0), |at| self.part_range(at, diagnostic.part)),
+        )
     }
 }

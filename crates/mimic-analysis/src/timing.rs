@@ -6,11 +6,11 @@
 
 use std::collections::HashSet;
 
-use crate::diagnostic::{Code, NodeDiagnostic};
+use crate::diagnostic::{Code, NodeDiagnostic, NodePart};
 use crate::item::{ItemId, item_index};
 use crate::layout::{Extent, ItemLayout, MAX_DEPTH, MAX_ENTRIES, overflow};
 use crate::lower::{ItemBody, NodeId, NodeKind};
-use crate::params::Params;
+use crate::params::{Align, Params};
 use crate::resolved::{
     AtomicAction, Blend, Curve, EntryKind, Name, ResolvedProgram, Shape, TimelineEntry,
 };
@@ -229,6 +229,24 @@ impl<'a> Emitter<'a> {
             context.before_zero = true;
             let site = context.site.unwrap_or(at);
             if self.before_zero_reported.insert(site) {
+                // Inside a macro the use is reported; its own `left` or
+                // `right` is the cause only when the use itself starts
+                // before 0 because of it.
+                let align = match context.site {
+                    None => self.unit(at.item).body.nodes[at.node].params.align,
+                    Some(_) => Align::Default,
+                };
+                let (part, help) = match align {
+                    Align::Left(d) if d < Time::ZERO && start.saturating_sub(d) >= Time::ZERO => (
+                        NodePart::Align,
+                        "shift it later with a smaller negative `left`",
+                    ),
+                    Align::Right(d) if d < Time::ZERO && start.saturating_sub(d) >= Time::ZERO => (
+                        NodePart::Align,
+                        "shift it later with a smaller negative `right`",
+                    ),
+                    _ => (NodePart::Whole, "shift it, or what comes before it, later"),
+                };
                 self.diagnostics.push(
                     NodeDiagnostic::new(
                         Code::StartsBeforeZero,
@@ -239,7 +257,8 @@ impl<'a> Emitter<'a> {
                             start.short()
                         ),
                     )
-                    .with_help("shift it later with a smaller negative `left`"),
+                    .on_part(part)
+                    .with_help(help),
                 );
             }
         }
