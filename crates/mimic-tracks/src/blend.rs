@@ -87,6 +87,13 @@ impl<'a> Sweep<'a> {
         }
     }
 
+    /// The value at `t` after the instant `lo` the sweep was last moved to,
+    /// without moving it: right as long as no action starts or ends in
+    /// `(lo, t]`, as between two consecutive sampling instants.
+    pub(crate) fn value_after(&self, t: Time) -> f64 {
+        self.blend(t, Side::At)
+    }
+
     /// The live actions (indices into the program's actions), by
     /// activation then program order.
     pub(crate) fn live(&self) -> &[usize] {

@@ -79,14 +79,19 @@ pub struct Tracks {
     pub clamped: Vec<ClampedRun>,
 }
 
-/// A maximal run of samples of one track that were clamped to its range.
+/// A maximal run of samples of one track that were clamped to its range,
+/// with the span where the blended curve lies outside the range.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClampedRun {
     /// The parameter.
     pub parameter: Name,
-    /// The first clamped sample.
+    /// Where the curve leaves the range: the first nanosecond outside it
+    /// after the last sample inside (the first clamped sample when it jumps
+    /// out there or is the track's first).
     pub from: Time,
-    /// The last clamped sample.
+    /// Where the curve comes back: the last nanosecond outside the range
+    /// before the next sample inside (the last clamped sample when it jumps
+    /// back there or is the track's last).
     pub to: Time,
     /// The unclamped value farthest outside the range.
     pub extreme: f64,

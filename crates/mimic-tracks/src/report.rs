@@ -2,7 +2,8 @@
 
 use mimic_analysis::Decimal;
 use mimic_analysis::config::Config;
-use mimic_analysis::{Code, NodeDiagnostic, Ratio, ResolvedProgram, SourceRef};
+use mimic_analysis::time::div_round_half_away;
+use mimic_analysis::{Code, NodeDiagnostic, Ratio, ResolvedProgram, SourceRef, Time};
 
 use crate::{ClampedRun, Options, Tracks, TracksError, compile};
 
@@ -28,10 +29,11 @@ pub fn clamped_diagnostic(program: &ResolvedProgram, run: &ClampedRun) -> TrackD
     } else {
         "minimum"
     };
-    let span = if run.from == run.to {
-        format!("at {} s", run.from.short())
+    let (from, to) = (to_the_millisecond(run.from), to_the_millisecond(run.to));
+    let span = if from == to {
+        format!("at {from} s")
     } else {
-        format!("from {} s to {} s", run.from.short(), run.to.short())
+        format!("from {from} s to {to} s")
     };
     NodeDiagnostic::new(
         Code::Clamped,
@@ -44,6 +46,19 @@ pub fn clamped_diagnostic(program: &ResolvedProgram, run: &ClampedRun) -> TrackD
     .with_help(
         "lower the values or the number of overlapping actions, or widen the range in mimic.toml",
     )
+}
+
+/// Seconds for people: rounded to the nearest millisecond (halves away
+/// from zero), without trailing zeros (`0.714`, `2`).
+pub fn to_the_millisecond(t: Time) -> String {
+    let millis = div_round_half_away(i128::from(t.nanos()), 1_000_000);
+    let sign = if millis < 0 { "-" } else { "" };
+    let (whole, frac) = (millis.abs() / 1000, millis.abs() % 1000);
+    let frac = format!("{frac:03}");
+    match frac.trim_end_matches('0') {
+        "" => format!("{sign}{whole}"),
+        digits => format!("{sign}{whole}.{digits}"),
+    }
 }
 
 /// The diagnostic of a failed compilation.
@@ -114,5 +129,23 @@ impl Options {
             options.max_samples = max_samples;
         }
         options
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn times_are_shown_to_the_millisecond() {
+        let shown = |nanos: i64| to_the_millisecond(Time::from_nanos(nanos));
+        assert_eq!(shown(714_285_715), "0.714");
+        assert_eq!(shown(2_000_000_000), "2");
+        assert_eq!(shown(2_285_714_285), "2.286");
+        assert_eq!(shown(1_999_600_000), "2");
+        assert_eq!(shown(500_000), "0.001");
+        assert_eq!(shown(499_999), "0");
+        assert_eq!(shown(-1_250_000_000), "-1.25");
+        assert_eq!(shown(i64::MAX), "9223372036.855");
     }
 }

@@ -140,7 +140,8 @@ pub(crate) fn compile_track(
         }
     }
     let mut clamped = Vec::new();
-    out.clamp.finish(&mut clamped);
+    out.clamp
+        .finish(&mut clamped, || Sweep::new(all, &plan.ids, info.rest));
     Ok(TrackOutput {
         pairs: thin(&out.samples, options.tolerance),
         clamped,

@@ -355,6 +355,44 @@ fn blended_values_are_clamped_to_the_profile_range_with_one_warning_per_run() {
     );
 }
 
+#[test]
+fn a_clamped_run_spans_where_the_curve_crosses_the_bound_not_the_frames() {
+    let cfg = config("[parameters.a]\nmin = 0\nmax = 1\n");
+    // 1.4 t reaches 1 at 1/1.4 s (between the frames at 0.7 and 0.7167 s)
+    // and 1.4 (3 - t) leaves it at 3 - 1/1.4 s.
+    let program = resolve_with(
+        "main [ a <in=1,hold=1,out=1,value=0.8>; a <in=1,hold=1,out=1,value=0.6>; ]",
+        &cfg,
+    );
+    let tracks = compile(&program, &Options::default()).unwrap();
+    assert_eq!(tracks.clamped.len(), 1);
+    let run = &tracks.clamped[0];
+    let near = |t: Time, nanos: f64| (t.nanos() as f64 - nanos).abs() <= 2.0;
+    assert!(near(run.from, 1e9 / 1.4), "{:?}", run.from);
+    assert!(near(run.to, 3e9 - 1e9 / 1.4), "{:?}", run.to);
+    // The samples are clamped as before: every frame at or above the bound.
+    let a = &pairs_of(&tracks)["a"];
+    assert!(a.iter().all(|&(_, v)| v <= 1.0));
+}
+
+#[test]
+fn a_clamped_run_that_jumps_keeps_the_instant_of_the_jump() {
+    let cfg = config("[parameters.a]\nmin = 0\nmax = 1\n");
+    let program = resolve_with(
+        "main { a <hold=1,value=0.5>; [ a <hold=0.5,value=0.8>; a <hold=0.5,value=0.8>; ] a <hold=1,value=0.5>; }",
+        &cfg,
+    );
+    let tracks = compile(&program, &Options::default()).unwrap();
+    assert_eq!(
+        tracks
+            .clamped
+            .iter()
+            .map(|r| (r.from, r.to))
+            .collect::<Vec<_>>(),
+        [(Time::from_secs(1), Time::from_nanos(1_500_000_000))]
+    );
+}
+
 // ---- Section 8: output ---------------------------------------------------
 
 #[test]
