@@ -28,12 +28,17 @@
 //! - The file ends with one line break; CRLF files keep CRLF.
 //!
 //! Files with syntax errors are never formatted.
+//!
+//! Expression files (`.xpr`) have a formatter of their own,
+//! [`format_expression`] (see [`expression`] for their layout).
 
 use mimic_syntax::SyntaxKind::{self, WHITESPACE};
 
+pub mod expression;
 mod options;
 mod printer;
 
+pub use expression::{expression_edits, format_expression};
 pub use options::{FormatOptions, FormatSettings};
 
 /// Formats a program with the default options; `None` when it has syntax

@@ -1,19 +1,21 @@
 //! `mimic fmt FILE... [--check]`: rewrite programs in the canonical layout,
-//! with the options of the `[format]` table of each file's `mimic.toml`.
+//! with the options of the `[format]` table of each file's `mimic.toml`,
+//! and expression files (`.xpr`) in theirs, which has no options.
 
 use std::path::{Path, PathBuf};
 
-use mimic_analysis::Overrides;
 use mimic_analysis::config::{Config, DiscoverError};
+use mimic_analysis::{Code, Overrides, parse_expression_file};
 use mimic_fmt::FormatOptions;
 
 use crate::Exit;
-use crate::driver::{program_folder, report_config_error};
+use crate::driver::{convert, program_folder, report_config_error};
 use crate::render::{self, Diagnostic};
 use crate::source::read_source;
 
 /// Format MIMIC files in place (comments kept, meaning unchanged), with the
-/// options of the `[format]` table of mimic.toml.
+/// options of the `[format]` table of mimic.toml; `.xpr` expression files
+/// get their own layout.
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The files to format.
@@ -50,6 +52,14 @@ fn options_for(path: &Path) -> Result<FormatOptions, Exit> {
     }
 }
 
+/// Reports the errors that keep the file at `path` from being formatted.
+fn refuse(path: &Path, source: &str, diagnostics: &[Diagnostic], what: &str) -> Exit {
+    let name = path.display().to_string();
+    let _ = render::emit(&name, source, diagnostics);
+    render::emit_plain_error(&format!("`{name}` has {what}; it was not formatted"));
+    Exit::Errors
+}
+
 fn format_file(path: &Path, check: bool) -> Exit {
     let source = match read_source(path) {
         Ok(source) => source,
@@ -58,17 +68,36 @@ fn format_file(path: &Path, check: bool) -> Exit {
             return Exit::Failure;
         }
     };
-    let options = match options_for(path) {
-        Ok(options) => options,
-        Err(exit) => return exit,
-    };
-    let Some(formatted) = mimic_fmt::format_with(&source, &options) else {
-        let parse = mimic_syntax::parse(&source);
-        let diagnostics: Vec<Diagnostic> = parse.errors().iter().map(Diagnostic::from).collect();
-        let name = path.display().to_string();
-        let _ = render::emit(&name, &source, &diagnostics);
-        render::emit_plain_error(&format!("`{name}` has syntax errors; it was not formatted"));
-        return Exit::Errors;
+    let formatted = if path.extension().is_some_and(|e| e == "xpr") {
+        let Some(formatted) = mimic_fmt::format_expression(&source) else {
+            // Only bad lines stop formatting; whether a name is a parameter
+            // does not matter here.
+            let diagnostics: Vec<Diagnostic> = parse_expression_file(&source, &|_| true)
+                .diagnostics
+                .iter()
+                .filter(|d| d.code == Code::XprBadLine)
+                .map(convert)
+                .collect();
+            return refuse(
+                path,
+                &source,
+                &diagnostics,
+                "lines that are not `NAME NUMBER`",
+            );
+        };
+        formatted
+    } else {
+        let options = match options_for(path) {
+            Ok(options) => options,
+            Err(exit) => return exit,
+        };
+        let Some(formatted) = mimic_fmt::format_with(&source, &options) else {
+            let parse = mimic_syntax::parse(&source);
+            let diagnostics: Vec<Diagnostic> =
+                parse.errors().iter().map(Diagnostic::from).collect();
+            return refuse(path, &source, &diagnostics, "syntax errors");
+        };
+        formatted
     };
     if formatted == source {
         return Exit::Success;
