@@ -18,6 +18,14 @@ export interface MimicSettings {
   maxSamples: number | undefined;
   /** Constants for `value=NAME`, over the project's `[constants]`. */
   defines: Record<string, number>;
+  /** The project root, relative to the workspace folder; "": not set. */
+  root: string;
+  /** Folders that may be read besides the project root. */
+  allowRead: string[];
+  /** The largest file read, in bytes; undefined: the server's 16 MiB. */
+  maxFileBytes: number | undefined;
+  /** Base URL of the diagnostic codes' documentation; "": no links. */
+  docsUrl: string;
   inlayHintsEnable: boolean;
   /** The server binary; "": the one bundled with the extension. */
   serverPath: string;
@@ -34,6 +42,10 @@ export interface ServerSettings {
     tolerance?: number;
     maxSamples?: number;
     defines?: Record<string, number>;
+    root?: string;
+    allowRead?: string[];
+    maxFileBytes?: number;
+    docsUrl?: string;
     inlayHints: { enable: boolean };
   };
 }
@@ -44,6 +56,10 @@ export const DEFAULTS: MimicSettings = {
   tolerance: undefined,
   maxSamples: undefined,
   defines: {},
+  root: "",
+  allowRead: [],
+  maxFileBytes: undefined,
+  docsUrl: "",
   inlayHintsEnable: true,
   serverPath: "",
   traceServer: "off",
@@ -64,6 +80,7 @@ export function readSettings(get: Getter): MimicSettings {
   const rate = get("rate");
   const tolerance = get("tolerance");
   const maxSamples = get("maxSamples");
+  const maxFileBytes = get("maxFileBytes");
   const inlay = get("inlayHints.enable");
   const trace = get("trace.server");
   return {
@@ -72,6 +89,10 @@ export function readSettings(get: Getter): MimicSettings {
     tolerance: finite(tolerance) && tolerance >= 0 ? tolerance : undefined,
     maxSamples: finite(maxSamples) && Number.isInteger(maxSamples) && maxSamples >= 0 ? maxSamples : undefined,
     defines: readDefines(get("defines")),
+    root: str("root"),
+    allowRead: readFolders(get("allowRead")),
+    maxFileBytes: finite(maxFileBytes) && Number.isInteger(maxFileBytes) && maxFileBytes >= 1 ? maxFileBytes : undefined,
+    docsUrl: str("docsUrl"),
     inlayHintsEnable: typeof inlay === "boolean" ? inlay : DEFAULTS.inlayHintsEnable,
     serverPath: str("server.path"),
     traceServer: trace === "messages" || trace === "verbose" ? trace : "off",
@@ -88,6 +109,12 @@ function readDefines(v: unknown): Record<string, number> {
   return out;
 }
 
+/** `mimic.allowRead`: the strings of the list, trimmed, blank ones left out. */
+function readFolders(v: unknown): string[] {
+  if (!Array.isArray(v)) return [];
+  return v.filter((f): f is string => typeof f === "string").map((f) => f.trim()).filter((f) => f !== "");
+}
+
 export function toServerSettings(s: MimicSettings): ServerSettings {
   const mimic: ServerSettings["mimic"] = { inlayHints: { enable: s.inlayHintsEnable } };
   if (s.profile !== "") mimic.profile = s.profile;
@@ -95,6 +122,10 @@ export function toServerSettings(s: MimicSettings): ServerSettings {
   if (s.tolerance !== undefined) mimic.tolerance = s.tolerance;
   if (s.maxSamples !== undefined) mimic.maxSamples = s.maxSamples;
   if (Object.keys(s.defines).length > 0) mimic.defines = { ...s.defines };
+  if (s.root !== "") mimic.root = s.root;
+  if (s.allowRead.length > 0) mimic.allowRead = [...s.allowRead];
+  if (s.maxFileBytes !== undefined) mimic.maxFileBytes = s.maxFileBytes;
+  if (s.docsUrl !== "") mimic.docsUrl = s.docsUrl;
   return { mimic };
 }
 

@@ -31,6 +31,20 @@ test("settings and defaults", () => {
   assert.match(p["mimic.profile"].markdownDescription, /path of a profile file/);
   assert.match(p["mimic.profile"].markdownDescription, /ends in `\.toml`/);
   assert.equal(p["mimic.inlayHints.enable"].default, true);
+  // The read policy and the docs URL: unset by default, so nothing is sent.
+  assert.equal(p["mimic.root"].default, "");
+  assert.deepEqual(p["mimic.allowRead"].default, []);
+  assert.deepEqual(p["mimic.allowRead"].items, { type: "string" });
+  assert.equal(p["mimic.maxFileBytes"].default, null);
+  assert.deepEqual(p["mimic.maxFileBytes"].type, ["integer", "null"]);
+  assert.equal(p["mimic.docsUrl"].default, "");
+  for (const key of ["mimic.root", "mimic.allowRead", "mimic.maxFileBytes", "mimic.docsUrl"]) {
+    assert.ok(p[key].markdownDescription.length > 60, `${key} has a description`);
+  }
+  assert.match(p["mimic.root"].markdownDescription, /relative to the workspace folder/);
+  assert.match(p["mimic.allowRead"].markdownDescription, /--allow-read/);
+  assert.match(p["mimic.maxFileBytes"].markdownDescription, /--max-file-bytes/);
+  assert.match(p["mimic.docsUrl"].markdownDescription, /\{code\}/);
   // Empty: the server bundled in the platform package.
   assert.equal(p["mimic.server.path"].default, "");
   assert.deepEqual(p["mimic.trace.server"].enum, ["off", "messages", "verbose"]);
