@@ -144,6 +144,10 @@ test('setup() registers mimic_ls with the 0.11 API', function()
     tolerance = 0.001,
     max_samples = 5000,
     defines = { blink = 0.15 },
+    root = ' .. ',
+    allow_read = { '/srv/faces', ' ', '../shared' },
+    max_file_bytes = 1048576,
+    docs_url = 'https://example.org/mimic/{code}.html',
     inlay_hints = false,
     cmd = { 'mimic-ls-missing', '--stdio' },
   })
@@ -159,6 +163,10 @@ test('setup() registers mimic_ls with the 0.11 API', function()
       tolerance = 0.001,
       maxSamples = 5000,
       defines = { blink = 0.15 },
+      root = '..',
+      allowRead = { '/srv/faces', '../shared' },
+      maxFileBytes = 1048576,
+      docsUrl = 'https://example.org/mimic/{code}.html',
       inlayHints = { enable = false },
     },
   }
@@ -172,6 +180,22 @@ test('setup() registers mimic_ls with the 0.11 API', function()
   eq(vim.json.encode(vim.lsp.config.mimic_ls.init_options), '{"mimic":{"inlayHints":{"enable":true}}}', 'default init_options')
   mimic.setup({ profile = '', defines = {} })
   eq(vim.lsp.config.mimic_ls.settings, { mimic = { inlayHints = { enable = true } } }, 'empty profile and defines')
+  mimic.setup({ root = '  ', allow_read = { '', ' ' }, docs_url = '' })
+  eq(vim.lsp.config.mimic_ls.settings, { mimic = { inlayHints = { enable = true } } }, 'blank root, allow_read and docs_url')
+  mimic.setup({ allow_read = {} })
+  eq(vim.lsp.config.mimic_ls.settings, { mimic = { inlayHints = { enable = true } } }, 'empty allow_read')
+  -- Each one alone is sent alone.
+  local one = {
+    { { root = 'faces' }, { root = 'faces' } },
+    { { allow_read = { '/srv/faces' } }, { allowRead = { '/srv/faces' } } },
+    { { max_file_bytes = 1 }, { maxFileBytes = 1 } },
+    { { docs_url = 'https://example.org/codes/' }, { docsUrl = 'https://example.org/codes/' } },
+  }
+  for _, case in ipairs(one) do
+    mimic.setup(case[1])
+    local sent = vim.tbl_extend('force', { inlayHints = { enable = true } }, case[2])
+    eq(vim.lsp.config.mimic_ls.settings, { mimic = sent }, vim.inspect(case[1]))
+  end
   local autocmds = vim.api.nvim_get_autocmds({ group = 'mimic_watched_files', event = 'BufWritePost' })
   local patterns = {}
   for _, a in ipairs(autocmds) do

@@ -10,6 +10,11 @@
 --     tolerance = nil,                  -- thinning tolerance (the project's, else 1e-6)
 --     max_samples = nil,                -- the sample limit (E0601)
 --     defines = nil,                    -- { blink = 0.15 }: constants for value=NAME
+--     -- What programs may read (spec §4), and the diagnostics' links, each sent only when set:
+--     root = nil,                       -- the project root, relative to the workspace folder
+--     allow_read = nil,                 -- { '/srv/faces' }: folders readable besides the root
+--     max_file_bytes = nil,             -- the largest file read (the server's 16 MiB)
+--     docs_url = nil,                   -- 'https://example.org/mimic/{code}.html'
 --     inlay_hints = true,               -- mimic.inlayHints.enable (also turns them on in the buffer)
 --     codelens = true,                  -- refresh code lenses on attach, save and leaving insert mode
 --   })
@@ -29,7 +34,8 @@ M.defaults = {
   cmd = { 'mimic-ls', '--stdio' },
   filetypes = { 'mimic', 'mimic_xpr' },
   root_markers = { 'mimic.toml', '.git' },
-  -- profile, rate, tolerance, max_samples, defines: nil (not sent).
+  -- profile, rate, tolerance, max_samples, defines, root, allow_read,
+  -- max_file_bytes, docs_url: nil (not sent).
   inlay_hints = true,
   codelens = true,
   on_attach = nil,
@@ -51,6 +57,24 @@ function M.settings(opts)
   mimic.maxSamples = opts.max_samples
   if type(opts.defines) == 'table' and next(opts.defines) ~= nil then
     mimic.defines = opts.defines
+  end
+  if type(opts.root) == 'string' and vim.trim(opts.root) ~= '' then
+    mimic.root = vim.trim(opts.root)
+  end
+  if type(opts.allow_read) == 'table' then
+    local folders = {}
+    for _, folder in ipairs(opts.allow_read) do
+      if type(folder) == 'string' and vim.trim(folder) ~= '' then
+        table.insert(folders, vim.trim(folder))
+      end
+    end
+    if #folders > 0 then
+      mimic.allowRead = folders
+    end
+  end
+  mimic.maxFileBytes = opts.max_file_bytes
+  if type(opts.docs_url) == 'string' and vim.trim(opts.docs_url) ~= '' then
+    mimic.docsUrl = vim.trim(opts.docs_url)
   end
   return { mimic = mimic }
 end
