@@ -74,6 +74,53 @@ fn language_server_entry() {
 }
 
 #[test]
+fn the_commented_server_settings_are_valid_once_uncommented() {
+    let path = common::repo_root().join("editors/helix/languages.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let uncommented: Vec<&str> = text
+        .lines()
+        .skip_while(|l| *l != "[language-server.mimic-ls.config.mimic]")
+        .take_while(|l| !l.is_empty())
+        .map(|l| {
+            l.strip_prefix("# ")
+                .filter(|l| l.contains(" = "))
+                .unwrap_or(l)
+        })
+        .collect();
+    let table = uncommented
+        .join("\n")
+        .parse::<toml::Table>()
+        .unwrap_or_else(|e| panic!("{e}"));
+    let mimic = table["language-server"]["mimic-ls"]["config"]["mimic"]
+        .as_table()
+        .expect("config.mimic");
+    let mut keys: Vec<&str> = mimic.keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    assert_eq!(
+        keys,
+        [
+            "allowRead",
+            "defines",
+            "docsUrl",
+            "inlayHints",
+            "maxFileBytes",
+            "maxSamples",
+            "profile",
+            "rate",
+            "root",
+            "tolerance"
+        ]
+    );
+    assert_eq!(str_array(&mimic["allowRead"]), ["/srv/faces"]);
+    assert!(mimic["maxFileBytes"].as_integer().is_some());
+    assert!(
+        mimic["docsUrl"]
+            .as_str()
+            .is_some_and(|u| u.contains("{code}"))
+    );
+}
+
+#[test]
 fn grammar_entry_points_at_the_tree_sitter_grammar() {
     let t = languages();
     let grammars = t["grammar"].as_array().expect("[[grammar]]");
