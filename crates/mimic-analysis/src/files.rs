@@ -33,7 +33,7 @@ impl LoadError {
 }
 
 /// The fix for a file that could not be read, by code.
-pub(crate) fn help_for(code: Code) -> &'static str {
+pub fn help_for(code: Code) -> &'static str {
     match code {
         Code::FileOutsideRoot => "grant its folder with --allow-read / allowRead",
         Code::NotRegularFile => {

@@ -27,6 +27,7 @@ mod write;
 pub use policy::{PolicyError, ReadPolicy};
 pub use read::{
     FileKind, ReadError, read_regular_bytes, read_regular_text, read_text, read_text_with_timeout,
+    run_with_timeout,
 };
 pub use root::{find_project_file, project_root};
 pub use write::{WriteError, write_atomically};

@@ -300,8 +300,10 @@ pub fn read_text_with_timeout(
     run_with_timeout(move || read_text(&path, &policy), timeout)
 }
 
-/// Runs `read` on a new thread and waits at most `timeout` for it.
-pub(crate) fn run_with_timeout(
+/// Runs `read` on a new thread and waits at most `timeout` for it: after
+/// that, [`ReadError::TimedOut`], and the thread is left to finish (or stay
+/// stuck) on its own.
+pub fn run_with_timeout(
     read: impl FnOnce() -> Result<String, ReadError> + Send + 'static,
     timeout: Duration,
 ) -> Result<String, ReadError> {

@@ -30,6 +30,23 @@ impl Snapshot {
         self.with(file, || false, |db, f| f.text(db).is_some())
     }
 
+    /// Whether the file, or a file it reads (an expression file, a
+    /// candidate project file), is still being read from disk (see
+    /// [`crate::AnalysisHost::set_deferred_reads`]): its diagnostics would
+    /// not be final yet.
+    pub fn is_waiting(&self, file: FileId) -> Cancellable<bool> {
+        self.with(
+            file,
+            || false,
+            |db, f| {
+                let links = f.links(db);
+                db::is_reading(db, f)
+                    || links.xprs.values().any(|x| db::is_reading(db, *x))
+                    || links.configs.iter().any(|c| db::is_reading(db, *c))
+            },
+        )
+    }
+
     /// Diagnostics: a program's syntax, semantic and track problems; an
     /// expression file's own problems; a project file's error.
     pub fn diagnostics(&self, file: FileId) -> Cancellable<Vec<IdeDiagnostic>> {

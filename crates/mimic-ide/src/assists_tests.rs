@@ -127,8 +127,10 @@ fn apply_every_fix() {
                 let errors_before = counts(&before, true);
                 for (new, n) in counts(&after, true) {
                     // A quoted file name reaches the loader, which then
-                    // says that the fixture's file does not exist.
-                    let revealed = code == Code::BareFileName && new == Code::XprUnreadable;
+                    // says that the fixture's file does not exist, or that
+                    // it lies outside the program's folder (its root).
+                    let revealed = code == Code::BareFileName
+                        && matches!(new, Code::XprUnreadable | Code::FileOutsideRoot);
                     if n > errors_before.get(&new).copied().unwrap_or(0) && !revealed {
                         writeln!(
                             failures,

@@ -9,7 +9,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use mimic_analysis::config::{Config, ConfigError, PROJECT_FILE};
-use mimic_analysis::{ExpressionFile, ExpressionLoader, parse_expression_file};
+use mimic_analysis::files::code_of;
+use mimic_analysis::{
+    Code, ExpressionFile, ExpressionLoader, LoadError, ReadError, parse_expression_file,
+};
 use mimic_syntax::Parse;
 
 use crate::{FileId, Settings};
@@ -53,13 +56,33 @@ impl Database {
 impl salsa::Database for Database {}
 
 /// What the files a program reads are: its `defxpr` targets (by the path as
-/// written) and the candidate project files (nearest folder first).
+/// written) and the candidate project files (nearest folder first), as the
+/// rules of what may be read (spec §4) allow.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
 pub(crate) struct Links {
-    /// `defxpr` file names as written → their inputs.
+    /// `defxpr` file names as written → their inputs, for the paths the
+    /// program may read.
     pub(crate) xprs: BTreeMap<String, SourceFile>,
-    /// `mimic.toml` in the file's folder and every folder above it.
+    /// `defxpr` file names as written that the program may not read
+    /// (outside the project root and every grant): never looked at.
+    pub(crate) refused: BTreeMap<String, ReadError>,
+    /// `mimic.toml` in the file's folder and every folder above it, up to
+    /// the `root` setting or the workspace folder holding the file.
     pub(crate) configs: Vec<SourceFile>,
+    /// Why the `root` or `allowRead` setting could not be used, if so.
+    pub(crate) setting_problem: Option<String>,
+}
+
+/// Why the host has no text of a file from disk, or not its latest.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum Unread {
+    /// No program may read it (it was never linked, or only by programs
+    /// whose rules refuse it): it was not looked at.
+    NotRead,
+    /// A read is under way (the text, if any, is the previous one).
+    Reading,
+    /// The last read failed.
+    Failed(ReadError),
 }
 
 /// A file: an open document or a file on disk (`None` when missing).
@@ -81,6 +104,23 @@ pub(crate) struct SourceFile {
     /// [`crate::AnalysisHost::edit_file`]); `None`: [`parse`] parses the text.
     #[returns(clone)]
     pub(crate) reparsed: Option<Parse>,
+    /// Why there is no text from disk (or not the latest); `None` for open
+    /// documents and files read.
+    #[returns(clone)]
+    pub(crate) unread: Option<Unread>,
+}
+
+/// Whether a read of `file` is under way.
+pub(crate) fn is_reading(db: &dyn salsa::Database, file: SourceFile) -> bool {
+    file.unread(db) == Some(Unread::Reading)
+}
+
+/// Whether an entry named like `file` exists on disk as far as the host
+/// knows: it has a text, or reading it failed for another reason than its
+/// absence (a FIFO named `mimic.toml` counts, and is then reported).
+pub(crate) fn is_present(db: &dyn salsa::Database, file: SourceFile) -> bool {
+    file.text(db).is_some()
+        || matches!(file.unread(db), Some(Unread::Failed(e)) if e != ReadError::Missing)
 }
 
 /// The editor settings.
@@ -152,6 +192,9 @@ pub(crate) fn project_toml(
 /// A problem with the configuration of a program.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct ConfigProblem {
+    /// The diagnostic's code (`E0701`, or `E0405`–`E0408` for a project
+    /// file that cannot be read).
+    pub(crate) code: Code,
     /// What is wrong.
     pub(crate) message: String,
     /// The project file and range, when the problem is in it.
@@ -176,11 +219,32 @@ pub(crate) struct ProjectConfig {
 pub(crate) fn project_config(db: &dyn salsa::Database, file: SourceFile) -> Arc<ProjectConfig> {
     let mut result = ProjectConfig::default();
     let links = file.links(db);
-    if let Some(&toml) = links.configs.iter().find(|c| c.text(db).is_some()) {
+    if let Some(problem) = &links.setting_problem {
+        result.problems.push(ConfigProblem {
+            code: Code::ConfigError,
+            message: problem.clone(),
+            at: None,
+        });
+    }
+    if let Some(&toml) = links.configs.iter().find(|c| is_present(db, **c)) {
         result.project = Some(toml);
+        if toml.text(db).is_none() {
+            if let Some(Unread::Failed(error)) = toml.unread(db) {
+                result.problems.push(ConfigProblem {
+                    code: code_of(&error),
+                    message: format!(
+                        "{}: cannot read the project file: {error}",
+                        toml.path(db).display()
+                    ),
+                    at: None,
+                });
+            }
+            return Arc::new(result);
+        }
         match &*project_toml(db, toml) {
             Ok(config) => result.config = config.clone(),
             Err(error) => result.problems.push(ConfigProblem {
+                code: Code::ConfigError,
                 message: format!(
                     "the project file `{}` is invalid: {}",
                     toml.path(db).display(),
@@ -196,6 +260,7 @@ pub(crate) fn project_config(db: &dyn salsa::Database, file: SourceFile) -> Arc<
     let settings = Workspace::get(db).settings(db);
     for error in settings.overrides.apply(&mut result.config) {
         result.problems.push(ConfigProblem {
+            code: Code::ConfigError,
             message: format!("the `{}` setting: {}", error.setting.key(), error.message),
             at: None,
         });
@@ -212,16 +277,20 @@ pub(crate) struct DbLoader<'a> {
 }
 
 impl ExpressionLoader for DbLoader<'_> {
-    fn load(&self, path: &str) -> Result<Arc<str>, mimic_analysis::LoadError> {
+    fn load(&self, path: &str) -> Result<Arc<str>, LoadError> {
+        if let Some(error) = self.links.refused.get(path) {
+            return Err(error.clone().into());
+        }
         let Some(&file) = self.links.xprs.get(path) else {
             return Err(format!("`{path}` is not known to the editor").into());
         };
-        file.text(self.db).ok_or_else(|| {
-            format!(
-                "no such file `{}` (or it is not UTF-8 text)",
-                file.path(self.db).display()
-            )
-            .into()
+        if let Some(text) = file.text(self.db) {
+            return Ok(text);
+        }
+        Err(match file.unread(self.db) {
+            Some(Unread::Failed(error)) => error.into(),
+            Some(Unread::Reading) => LoadError::from("the file is still being read".to_string()),
+            Some(Unread::NotRead) | None => ReadError::Missing.into(),
         })
     }
 }

@@ -55,9 +55,13 @@ fn config_problem(db: &dyn salsa::Database, problem: &ConfigProblem) -> IdeDiagn
     IdeDiagnostic {
         range: (0, 0),
         severity: Severity::Error,
-        code: Code::ConfigError,
+        code: problem.code,
         message: problem.message.clone(),
-        help: Some("fix the project file or the editor settings".to_string()),
+        help: Some(if problem.code == Code::ConfigError {
+            "fix the project file or the editor settings".to_string()
+        } else {
+            mimic_analysis::files::help_for(problem.code).to_string()
+        }),
         related: problem
             .at
             .iter()

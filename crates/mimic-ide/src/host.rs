@@ -9,7 +9,10 @@ use std::sync::{Arc, Mutex, Weak};
 use mimic_syntax::ast::Definition;
 use salsa::{Database as _, Setter};
 
-use crate::db::{self, Database, FileKind, Links, SourceFile, Workspace, file_kind};
+use mimic_analysis::{ReadError, ReadPolicy};
+
+use crate::db::{self, Database, FileKind, Links, SourceFile, Unread, Workspace, file_kind};
+use crate::disk::{DiskRead, Rules};
 use crate::{FileId, Settings};
 
 /// The result of a query on a [`Snapshot`] after the host changed.
@@ -47,6 +50,22 @@ pub struct AnalysisHost {
     open: HashSet<FileId>,
     /// The snapshots that may still hold a database handle.
     snapshots: Mutex<Vec<Weak<SnapshotInner>>>,
+    /// The workspace folders, normalised: where the walk up for
+    /// `mimic.toml` stops, and what relative settings are relative to.
+    folders: Vec<PathBuf>,
+    /// Whether the caller runs the disk reads ([`AnalysisHost::take_disk_reads`]).
+    deferred: bool,
+    /// Reads asked for and not taken yet.
+    reads: Vec<DiskRead>,
+    /// Per file read from disk: the rules it is read under and the
+    /// generation of its latest read (older results are dropped).
+    disk: HashMap<FileId, (ReadPolicy, u64)>,
+    /// Per file: what its links were made from (the `defxpr` paths and the
+    /// rules' epoch), so that an edit that keeps them touches no file.
+    link_keys: HashMap<FileId, (Vec<String>, u64)>,
+    /// Counts the changes of the rules of what may be read: settings,
+    /// workspace folders, a project file appearing or vanishing.
+    epoch: u64,
 }
 
 impl Default for AnalysisHost {
@@ -85,12 +104,6 @@ fn floor_char_boundary(text: &str, offset: u32) -> usize {
     offset
 }
 
-/// The contents of a file on disk, `None` when missing or not UTF-8.
-fn read_disk(path: &Path) -> Option<Arc<str>> {
-    let bytes = std::fs::read(path).ok()?;
-    String::from_utf8(bytes).ok().map(Arc::from)
-}
-
 impl AnalysisHost {
     /// An empty host with default settings.
     pub fn new() -> AnalysisHost {
@@ -102,6 +115,12 @@ impl AnalysisHost {
             files: Arc::new(Vec::new()),
             open: HashSet::new(),
             snapshots: Mutex::new(Vec::new()),
+            folders: Vec::new(),
+            deferred: false,
+            reads: Vec::new(),
+            disk: HashMap::new(),
+            link_keys: HashMap::new(),
+            epoch: 0,
         }
     }
 
@@ -116,7 +135,9 @@ impl AnalysisHost {
             file.set_text(&mut self.db).to(Some(text));
             file.set_reparsed(&mut self.db).to(None);
         }
+        self.set_unread(file, None);
         self.update_links(file);
+        self.run_reads();
         id
     }
 
@@ -150,7 +171,9 @@ impl AnalysisHost {
             file.set_text(&mut self.db).to(Some(Arc::from(text)));
             file.set_reparsed(&mut self.db).to(parse);
         }
+        self.set_unread(file, None);
         self.update_links(file);
+        self.run_reads();
         id
     }
 
@@ -162,6 +185,7 @@ impl AnalysisHost {
         };
         self.open.remove(&file.id(&self.db));
         self.reload(file);
+        self.run_reads();
     }
 
     /// A file changed, appeared or vanished on disk (file watcher); re-read
@@ -172,16 +196,71 @@ impl AnalysisHost {
         };
         if !self.open.contains(&file.id(&self.db)) {
             self.reload(file);
+            self.run_reads();
         }
     }
 
     /// Replaces the settings.
     pub fn set_settings(&mut self, settings: Settings) {
         let workspace = Workspace::get(&self.db);
-        if *workspace.settings(&self.db) != settings {
+        let before = workspace.settings(&self.db);
+        if *before != settings {
+            let rules_changed = before.overrides.root != settings.overrides.root
+                || before.overrides.allow_read != settings.overrides.allow_read
+                || before.overrides.max_file_bytes != settings.overrides.max_file_bytes;
             self.cancel_snapshots();
             workspace.set_settings(&mut self.db).to(settings);
+            if rules_changed {
+                self.rules_changed();
+                self.run_reads();
+            }
         }
+    }
+
+    /// Sets the workspace folders (the server's `initialize`): the walk up
+    /// for `mimic.toml` never goes above the one holding a document, and
+    /// the `root` and `allowRead` settings are relative to it.
+    pub fn set_workspace_folders(&mut self, folders: &[PathBuf]) {
+        let folders: Vec<PathBuf> = folders.iter().map(|f| normalize(f)).collect();
+        if folders != self.folders {
+            self.cancel_snapshots();
+            self.folders = folders;
+            self.rules_changed();
+            self.run_reads();
+        }
+    }
+
+    /// With `true`, the host no longer reads files from disk itself: it
+    /// queues the reads for [`AnalysisHost::take_disk_reads`], and the
+    /// documents that need them wait ([`Snapshot::is_waiting`]) until their
+    /// results come back through [`AnalysisHost::finish_disk_read`]. A
+    /// server does this to read off its locks, with a timeout. By default
+    /// (`false`) every change reads what it needs before returning.
+    pub fn set_deferred_reads(&mut self, deferred: bool) {
+        self.deferred = deferred;
+        self.run_reads();
+    }
+
+    /// The disk reads asked for since the last call (with deferred reads).
+    pub fn take_disk_reads(&mut self) -> Vec<DiskRead> {
+        std::mem::take(&mut self.reads)
+    }
+
+    /// The result of a read from [`AnalysisHost::take_disk_reads`]. A result
+    /// for a file opened in the editor meanwhile, or overtaken by a newer
+    /// read of the same file, is dropped.
+    pub fn finish_disk_read(&mut self, read: &DiskRead, result: Result<String, ReadError>) {
+        if self.open.contains(&read.file)
+            || self.disk.get(&read.file).map(|d| d.1) != Some(read.generation)
+        {
+            return;
+        }
+        let Some(&file) = self.files.get(read.file.0 as usize) else {
+            return;
+        };
+        self.cancel_snapshots();
+        self.store_read(file, result);
+        self.run_reads();
     }
 
     /// The id of a known file.
@@ -257,16 +336,16 @@ impl AnalysisHost {
         }
     }
 
-    /// The input of `path`, created (from disk) when new.
+    /// The input of `path`, created (not read) when new.
     fn ensure(&mut self, path: &Path) -> SourceFile {
         let path = normalize(path);
         if let Some(&file) = self.by_path.get(&path) {
             return file;
         }
         let id = FileId(self.files.len() as u32);
-        let text = read_disk(&path);
         let links = Arc::new(Links::default());
-        let file = SourceFile::new(&self.db, id, path.clone(), text, links, None);
+        let unread = Some(Unread::NotRead);
+        let file = SourceFile::new(&self.db, id, path.clone(), None, links, None, unread);
         Arc::make_mut(&mut self.files).push(file);
         self.by_path.insert(path.clone(), file);
         // An expression file is checked against the profile of its own
@@ -279,42 +358,218 @@ impl AnalysisHost {
         file
     }
 
-    /// Re-reads a file from disk.
+    /// Re-reads a file from disk if some program may read it; else forgets
+    /// its text.
     fn reload(&mut self, file: SourceFile) {
         self.cancel_snapshots();
-        let text = read_disk(file.path(&self.db));
-        if file.text(&self.db) != text {
-            file.set_text(&mut self.db).to(text);
-            file.set_reparsed(&mut self.db).to(None);
+        if self.disk.contains_key(&file.id(&self.db)) {
+            self.start_read(file);
+        } else {
+            if file.text(&self.db).is_some() {
+                file.set_text(&mut self.db).to(None);
+                file.set_reparsed(&mut self.db).to(None);
+            }
+            self.set_unread(file, Some(Unread::NotRead));
         }
         self.update_links(file);
     }
 
-    /// Registers the files `file` reads and records them in its links.
-    fn update_links(&mut self, file: SourceFile) {
-        let path = file.path(&self.db).clone();
-        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let mut links = Links::default();
-        for folder in dir.ancestors() {
-            let candidate = folder.join(mimic_analysis::config::PROJECT_FILE);
-            if candidate != path {
-                links.configs.push(self.ensure(&candidate));
-            } else {
-                links.configs.push(file);
-            }
+    /// Sets why `file` has no text (when it changed).
+    fn set_unread(&mut self, file: SourceFile, unread: Option<Unread>) {
+        if file.unread(&self.db) != unread {
+            file.set_unread(&mut self.db).to(unread);
         }
-        if file_kind(&path) == FileKind::Program {
-            let parse = db::parse(&self.db, file);
-            for definition in parse.tree().definitions() {
-                if let Definition::Xpr(x) = definition
-                    && let Some(written) = x.path()
-                    && !links.xprs.contains_key(&written)
+    }
+
+    /// Asks for a new read of `file` (under the rules it was linked with);
+    /// its previous text stays until the result comes.
+    fn start_read(&mut self, file: SourceFile) {
+        let id = file.id(&self.db);
+        let Some((policy, generation)) = self.disk.get_mut(&id) else {
+            return;
+        };
+        *generation += 1;
+        let read = DiskRead::new(id, *generation, file.path(&self.db).clone(), policy.clone());
+        self.reads.push(read);
+        self.set_unread(file, Some(Unread::Reading));
+    }
+
+    /// Runs the queued reads here and now, unless the caller runs them.
+    fn run_reads(&mut self) {
+        while !self.deferred && !self.reads.is_empty() {
+            for read in std::mem::take(&mut self.reads) {
+                let result = read.read();
+                if self.disk.get(&read.file).map(|d| d.1) == Some(read.generation)
+                    && !self.open.contains(&read.file)
+                    && let Some(&file) = self.files.get(read.file.0 as usize)
                 {
-                    let target = self.ensure(&dir.join(&written));
-                    links.xprs.insert(written, target);
+                    self.store_read(file, result);
                 }
             }
         }
+    }
+
+    /// Records the result of a read; a project file that appeared or
+    /// vanished changes the rules of the programs below it.
+    fn store_read(&mut self, file: SourceFile, result: Result<String, ReadError>) {
+        let was_present = db::is_present(&self.db, file);
+        let (text, unread) = match result {
+            Ok(text) => (Some(Arc::<str>::from(text)), None),
+            Err(error) => (None, Some(Unread::Failed(error))),
+        };
+        if file.text(&self.db) != text {
+            file.set_text(&mut self.db).to(text);
+            file.set_reparsed(&mut self.db).to(None);
+        }
+        self.set_unread(file, unread);
+        if file_kind(file.path(&self.db)) == FileKind::Project
+            && was_present != db::is_present(&self.db, file)
+        {
+            self.rules_changed();
+        }
+    }
+
+    /// The input of `path`, which the rules `policy` allow reading, read
+    /// from disk (queued) if it was not read yet and is not open.
+    fn link_disk(&mut self, path: &Path, policy: ReadPolicy) -> SourceFile {
+        let file = self.ensure(path);
+        let id = file.id(&self.db);
+        // Read when never read, or again when the rules changed (a new
+        // size limit, a grant).
+        let read = match self.disk.get_mut(&id) {
+            Some(entry) if entry.0 == policy => false,
+            Some(entry) => {
+                entry.0 = policy;
+                true
+            }
+            None => {
+                self.disk.insert(id, (policy, 0));
+                true
+            }
+        };
+        let never_read = file.unread(&self.db) == Some(Unread::NotRead);
+        if !self.open.contains(&id) && (read || never_read) {
+            self.start_read(file);
+        }
+        file
+    }
+
+    /// The input of `path`, in a folder that cannot be read (it does not
+    /// exist): an open document, or a missing file.
+    fn link_missing(&mut self, path: &Path) -> SourceFile {
+        let file = self.ensure(path);
+        if file.unread(&self.db) == Some(Unread::NotRead) {
+            self.set_unread(file, Some(Unread::Failed(ReadError::Missing)));
+        }
+        file
+    }
+
+    /// The rules of what may be read changed: every file's links are made
+    /// again.
+    fn rules_changed(&mut self) {
+        self.epoch += 1;
+        let relink: Vec<SourceFile> = (self.files.iter())
+            .filter(|f| {
+                self.open.contains(&f.id(&self.db))
+                    || file_kind(f.path(&self.db)) == FileKind::Expression
+            })
+            .copied()
+            .collect();
+        for file in relink {
+            self.update_links(file);
+        }
+    }
+
+    /// Registers the files `file` reads, as the rules allow, and records
+    /// them in its links. Touches the file system (paths are resolved) only
+    /// when the `defxpr` paths or the rules changed.
+    fn update_links(&mut self, file: SourceFile) {
+        let path = file.path(&self.db).clone();
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let kind = file_kind(&path);
+        let mut written: Vec<String> = Vec::new();
+        if kind == FileKind::Program {
+            let parse = db::parse(&self.db, file);
+            for definition in parse.tree().definitions() {
+                if let Definition::Xpr(x) = definition
+                    && let Some(name) = x.path()
+                    && !written.contains(&name)
+                {
+                    written.push(name);
+                }
+            }
+        }
+        let id = file.id(&self.db);
+        let key = (written, self.epoch);
+        if self.link_keys.get(&id) == Some(&key) {
+            return;
+        }
+        let overrides = Workspace::get(&self.db)
+            .settings(&self.db)
+            .overrides
+            .clone();
+        let folders = self.folders.clone();
+        let rules = Rules {
+            overrides: &overrides,
+            folders: &folders,
+        };
+        let mut links = Links::default();
+        for candidate in rules.candidates(&dir) {
+            let config = if candidate == path {
+                file
+            } else if let Ok(policy) = rules.candidate_policy(&candidate) {
+                self.link_disk(&candidate, policy)
+            } else {
+                // Its folder is missing (or the settings are unusable,
+                // which the program's own rules report).
+                self.link_missing(&candidate)
+            };
+            links.configs.push(config);
+        }
+        if kind == FileKind::Program {
+            let project = (links.configs.iter())
+                .find(|c| db::is_present(&self.db, **c))
+                .map(|c| c.path(&self.db).clone());
+            // The rules, or — when the root folder does not exist (a
+            // document that is not on disk) — the root itself: only open
+            // documents can be under it, and nothing is read.
+            let policy = match rules.program_policy(&dir, project.as_deref()) {
+                Ok(policy) => Ok(policy),
+                Err(error) => {
+                    if error.setting != mimic_analysis::Setting::Root || overrides.root.is_some() {
+                        links.setting_problem = Some(format!(
+                            "the `{}` setting: {}",
+                            error.setting.key(),
+                            error.message
+                        ));
+                    }
+                    ReadPolicy::new(&dir).map_err(|_| {
+                        normalize(&mimic_files::project_root(None, project.as_deref(), &dir))
+                    })
+                }
+            };
+            for name in &key.0 {
+                let full = dir.join(name);
+                let target = match &policy {
+                    Ok(policy) if policy.resolve(&full).is_some() => {
+                        Some(self.link_disk(&full, policy.clone()))
+                    }
+                    Err(root) if normalize(&full).starts_with(root) => {
+                        Some(self.link_missing(&full))
+                    }
+                    _ => None,
+                };
+                match target {
+                    Some(target) => {
+                        links.xprs.insert(name.clone(), target);
+                    }
+                    None => {
+                        links.refused.insert(name.clone(), ReadError::OutsideRoot);
+                    }
+                }
+            }
+        }
+        self.link_keys.insert(id, key);
         if *file.links(&self.db) != links {
             file.set_links(&mut self.db).to(Arc::new(links));
         }

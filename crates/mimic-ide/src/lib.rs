@@ -39,6 +39,7 @@ mod assists_tests;
 mod completion;
 mod db;
 mod diagnostics;
+mod disk;
 mod folding;
 mod format;
 mod host;
@@ -64,8 +65,10 @@ mod xpr;
 #[cfg(test)]
 mod fixture;
 
+pub use disk::DiskRead;
 pub use host::{AnalysisHost, Cancellable, Cancelled, Snapshot};
 pub use links::{DocumentLink, code_url};
+pub use mimic_analysis::ReadError;
 pub use mimic_analysis::lines::{LineBreaks, LineIndex, PositionEncoding};
 pub use mimic_analysis::{Decimal, Fix, Overrides, ParamFill};
 pub use mimic_fmt::{FormatOptions, FormatSettings};
