@@ -4,7 +4,8 @@
 //! ```json
 //! { "mimic": { "profile": "arkit", "rate": 60, "tolerance": 1e-6, "maxSamples": 10000000,
 //!              "defines": { "blink": 0.15 }, "inlayHints": { "enable": true },
-//!              "docsUrl": "https://example.org/mimic/diagnostics#{code}" } }
+//!              "docsUrl": "https://example.org/mimic/diagnostics#{code}",
+//!              "root": "faces", "allowRead": ["../shared"], "maxFileBytes": 16777216 } }
 //! ```
 //!
 //! The section is deserialised straight into [`mimic_ide::Settings`]: its
@@ -56,7 +57,7 @@ impl Section {
 }
 
 /// The keys the section may have.
-const KEYS: [&str; 7] = [
+const KEYS: [&str; 10] = [
     "profile",
     "rate",
     "tolerance",
@@ -64,6 +65,9 @@ const KEYS: [&str; 7] = [
     "defines",
     "inlayHints",
     "docsUrl",
+    "root",
+    "allowRead",
+    "maxFileBytes",
 ];
 
 /// Reads settings; returns them and a warning per ignored value. `None`
@@ -168,6 +172,24 @@ mod tests {
                 ..Settings::default()
             }
         );
+    }
+
+    #[test]
+    fn the_read_settings() {
+        let v = json!({"root": "faces", "allowRead": ["../shared", "/opt/faces"],
+                       "maxFileBytes": 1024});
+        let (c, w) = settings_from_json(&v).expect("a bare section");
+        assert!(w.is_empty(), "{w:?}");
+        assert_eq!(c.overrides.root, Some("faces".into()));
+        assert_eq!(
+            c.overrides.allow_read,
+            [std::path::PathBuf::from("../shared"), "/opt/faces".into()]
+        );
+        assert_eq!(c.overrides.max_file_bytes, Some(1024));
+        let (c, w) = settings_from_json(&json!({"mimic": {"maxFileBytes": -1, "allowRead": "x"}}))
+            .expect("section");
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert_eq!(c.overrides, Overrides::default());
     }
 
     #[test]

@@ -20,6 +20,10 @@
 //! `mimic.toml` are published there, not on each program
 //! ([`crate::project_file`]). The first analysis of a newly opened document
 //! shows a progress when it takes over 200 ms ([`crate::progress`]).
+//!
+//! A document that reads a file still being read from disk
+//! ([`crate::disk_reads`]) is left out of the round and keeps what it
+//! showed; the end of the read starts a new round, which publishes it.
 
 use std::collections::HashSet;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -45,7 +49,12 @@ struct Item {
     index: Option<Arc<LineIndex>>,
 }
 
-type Round = Vec<(Item, Vec<PendingDiagnostic>)>;
+/// A round's result: the diagnostics of each document, and the documents
+/// left for later because a file they read is still being read.
+struct Round {
+    computed: Vec<(Item, Vec<PendingDiagnostic>)>,
+    waiting: Vec<Uri>,
+}
 
 /// Runs forever: publishes diagnostics after changes.
 pub async fn run(client: Client, shared: Arc<Shared>) {
@@ -137,7 +146,14 @@ fn compute(shared: &Shared) -> Cancellable<Round> {
     let mut texts = Texts::new(&snap, None);
     let enc = shared.lock().enc;
     let mut out = Vec::with_capacity(items.len());
+    let mut waiting = Vec::new();
     for item in items {
+        // Published once the read ends (it signals a new round); until
+        // then the document keeps what it showed.
+        if snap.is_waiting(item.file)? {
+            waiting.push(item.uri);
+            continue;
+        }
         let index = match &item.index {
             Some(i) => i.clone(),
             None => texts.index(item.file)?,
@@ -148,7 +164,10 @@ fn compute(shared: &Shared) -> Cancellable<Round> {
         }
         out.push((item, list));
     }
-    Ok(out)
+    Ok(Round {
+        computed: out,
+        waiting,
+    })
 }
 
 /// Publishes a round's result (what is still current).
@@ -157,7 +176,7 @@ async fn finish(
     shared: &Shared,
     joined: Result<Result<Cancellable<Round>, String>, tokio::task::JoinError>,
 ) {
-    let computed = match joined {
+    let Round { computed, waiting } = match joined {
         Ok(Ok(Ok(c))) => c,
         // Cancelled by a newer change, whose round publishes.
         Ok(Ok(Err(_cancelled))) => return,
@@ -182,7 +201,9 @@ async fn finish(
             world.published.remove(&uri);
             publish.push((uri, Vec::new(), None));
         }
-        let seen: HashSet<Uri> = computed.iter().map(|(i, _)| i.uri.clone()).collect();
+        let seen: HashSet<Uri> = (computed.iter().map(|(i, _)| i.uri.clone()))
+            .chain(waiting)
+            .collect();
         let mut lists = Vec::with_capacity(computed.len());
         let mut versions = Vec::with_capacity(computed.len());
         for (item, pending) in computed {

@@ -17,6 +17,7 @@ pub mod commands;
 pub mod config;
 pub mod convert;
 pub mod diagnostics;
+pub mod disk_reads;
 pub mod documents;
 pub mod messages;
 pub mod preview;
@@ -187,6 +188,7 @@ where
     let for_service = shared.clone();
     let (service, socket) = LspService::build(move |client| {
         tokio::spawn(diagnostics::run(client.clone(), for_service.clone()));
+        tokio::spawn(disk_reads::run(for_service.clone()));
         server::Server::new(client, for_service)
     })
     .custom_method(preview::CURSOR, server::Server::preview_cursor)

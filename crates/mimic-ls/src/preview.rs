@@ -196,7 +196,7 @@ async fn rebuild(client: &Client, shared: &Arc<Shared>, preview: &Preview) {
     let uri = preview.uri.clone();
     let shared = shared.clone();
     let built = blocking(move || {
-        let Some((snap, applied, _)) = shared.snapshot_of(&uri) else {
+        let Some((snap, applied, _)) = shared.settled_snapshot_of(&uri)? else {
             return Ok(None); // closed: the page keeps what it shows
         };
         Ok(Some(mimic_preview::build(

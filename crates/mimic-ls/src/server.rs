@@ -41,7 +41,7 @@ impl Server {
     async fn query<T, F>(&self, what: &str, uri: &Uri, f: F) -> Result<Option<T>>
     where
         T: Send + 'static,
-        F: FnOnce(&mut Ctx<'_>) -> mimic_ide::Cancellable<T> + Send + 'static,
+        F: FnMut(&mut Ctx<'_>) -> mimic_ide::Cancellable<T> + Send + 'static,
     {
         match self.shared.query(what, uri, f).await {
             Ok(v) => Ok(v),
@@ -168,6 +168,8 @@ impl LanguageServer for Server {
             world.caps = caps;
             world.settings_given = config.is_some();
             world.roots = crate::workspace::Roots::from_initialize(&params);
+            let folders = world.roots.folders().to_vec();
+            world.queue(HostOp::Folders(folders));
             if let Some((c, _)) = &config {
                 world.queue(HostOp::Settings(c.clone()));
                 world.config = c.clone();

@@ -19,6 +19,8 @@ use crate::documents::uri_to_path;
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Roots {
     folder: Option<PathBuf>,
+    /// Every `file:` workspace folder (the first is `folder`).
+    folders: Vec<PathBuf>,
 }
 
 fn file_path(uri: &Uri) -> Option<PathBuf> {
@@ -33,23 +35,34 @@ fn file_path(uri: &Uri) -> Option<PathBuf> {
 impl Roots {
     /// The first `file:` workspace folder, else the `file:` root URI.
     pub fn from_initialize(params: &InitializeParams) -> Roots {
-        let from_folders = params
-            .workspace_folders
-            .iter()
-            .flatten()
-            .find_map(|f| file_path(&f.uri));
+        let folders: Vec<PathBuf> = (params.workspace_folders.iter().flatten())
+            .filter_map(|f| file_path(&f.uri))
+            .collect();
         #[allow(deprecated)] // `rootUri`: what clients without folders send
         let from_root = || params.root_uri.as_ref().and_then(file_path);
+        let folder = folders.first().cloned().or_else(from_root);
         Roots {
-            folder: from_folders.or_else(from_root),
+            folders: if folders.is_empty() {
+                folder.iter().cloned().collect()
+            } else {
+                folders
+            },
+            folder,
         }
     }
 
     /// A workspace whose folder is `folder`.
     pub fn with_folder(folder: PathBuf) -> Roots {
         Roots {
+            folders: vec![folder.clone()],
             folder: Some(folder),
         }
+    }
+
+    /// Every workspace folder (where the walk up for `mimic.toml` stops,
+    /// what the `root` and `allowRead` settings are relative to).
+    pub fn folders(&self) -> &[PathBuf] {
+        &self.folders
     }
 
     /// The workspace folder, if the client named one.
@@ -107,10 +120,18 @@ mod tests {
             Roots::from_initialize(&p).folder(),
             Some(Path::new("/work/face"))
         );
+        assert_eq!(
+            Roots::from_initialize(&p).folders(),
+            [PathBuf::from("/work/face"), PathBuf::from("/work/other")]
+        );
         let p = init(json!({ "processId": null, "capabilities": {}, "rootUri": "file:///root" }));
         assert_eq!(
             Roots::from_initialize(&p).folder(),
             Some(Path::new("/root"))
+        );
+        assert_eq!(
+            Roots::from_initialize(&p).folders(),
+            [PathBuf::from("/root")]
         );
         let p = init(json!({ "processId": null, "capabilities": {}, "rootUri": null }));
         assert_eq!(Roots::from_initialize(&p).folder(), None);

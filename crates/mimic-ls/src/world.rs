@@ -67,6 +67,13 @@ pub enum HostOp {
     Settings(Settings),
     /// Files changed on disk.
     Disk(Vec<PathBuf>),
+    /// The workspace folders (at `initialize`).
+    Folders(Vec<PathBuf>),
+    /// A read of a file from disk ended ([`crate::disk_reads`]).
+    Read(
+        Box<mimic_ide::DiskRead>,
+        Result<String, mimic_ide::ReadError>,
+    ),
 }
 
 /// Everything behind the documents lock.
@@ -173,7 +180,6 @@ pub struct Applied {
 }
 
 /// Everything behind the analysis lock.
-#[derive(Default)]
 pub struct Analysis {
     /// The analysis.
     pub host: AnalysisHost,
@@ -181,6 +187,20 @@ pub struct Analysis {
     pub open: HashMap<Uri, Applied>,
     /// Counts the changes applied to the host (the key of the caches).
     pub revision: u64,
+}
+
+impl Default for Analysis {
+    /// A host that leaves its disk reads to [`crate::disk_reads`], so that
+    /// no read happens under the analysis lock.
+    fn default() -> Self {
+        let mut host = AnalysisHost::new();
+        host.set_deferred_reads(true);
+        Analysis {
+            host,
+            open: HashMap::new(),
+            revision: 0,
+        }
+    }
 }
 
 impl Analysis {
@@ -324,8 +344,17 @@ pub struct Shared {
     /// in test builds).
     #[cfg(feature = "test-hooks")]
     pub panic_on: Option<String>,
+    /// A file name whose disk reads hang (the environment variable
+    /// `MIMIC_LS_TEST_STUCK_READ`, for testing the read timeout; only in
+    /// test builds).
+    #[cfg(feature = "test-hooks")]
+    pub stuck_read: Option<String>,
     /// The open live previews.
     pub preview: crate::preview::Previews,
+    /// Disk reads the host asked for, not started yet.
+    reads: Mutex<Vec<mimic_ide::DiskRead>>,
+    /// Signalled when `reads` got more.
+    pub reads_ready: tokio::sync::Notify,
 }
 
 /// What the host gets of a changed document.
@@ -348,6 +377,8 @@ impl Shared {
         Shared {
             #[cfg(feature = "test-hooks")]
             panic_on: std::env::var("MIMIC_LS_TEST_PANIC").ok(),
+            #[cfg(feature = "test-hooks")]
+            stuck_read: std::env::var("MIMIC_LS_TEST_STUCK_READ").ok(),
             ..Shared::default()
         }
     }
@@ -400,6 +431,8 @@ impl Shared {
                         a.host.file_changed_on_disk(&path);
                     }
                 }
+                HostOp::Folders(folders) => a.host.set_workspace_folders(&folders),
+                HostOp::Read(read, result) => a.host.finish_disk_read(&read, result),
             }
         }
         for (uri, change, (path, version, index, language)) in texts {
@@ -417,7 +450,28 @@ impl Shared {
         }
         a.revision += 1;
         self.update_uris(a);
+        let reads = a.host.take_disk_reads();
+        if !reads.is_empty() {
+            lock(&self.reads).extend(reads);
+            self.reads_ready.notify_one();
+        }
         analysis
+    }
+
+    /// The disk reads to start.
+    pub fn take_reads(&self) -> Vec<mimic_ide::DiskRead> {
+        std::mem::take(&mut *lock(&self.reads))
+    }
+
+    /// A disk read ended: its result goes to the host with the next
+    /// changes, and the documents waiting for it get their diagnostics.
+    pub fn read_done(
+        &self,
+        read: mimic_ide::DiskRead,
+        result: Result<String, mimic_ide::ReadError>,
+    ) {
+        self.lock().queue(HostOp::Read(Box::new(read), result));
+        self.changed.notify_one();
     }
 
     /// Records the URIs of the files the host knows.
@@ -453,6 +507,27 @@ impl Shared {
         Some((analysis.host.snapshot(), applied, analysis.revision))
     }
 
+    /// [`Shared::snapshot_of`] once the files the document reads are read
+    /// (a read ends within [`crate::disk_reads::READ_TIMEOUT`]): a request
+    /// on a document whose expression file or `mimic.toml` is still being
+    /// read waits for it, as its diagnostics do; other documents never
+    /// wait. Blocking.
+    pub fn settled_snapshot_of(&self, uri: &Uri) -> Cancellable<Option<(Snapshot, Applied, u64)>> {
+        let give_up = std::time::Instant::now()
+            + crate::disk_reads::READ_TIMEOUT
+            + std::time::Duration::from_secs(1);
+        loop {
+            let Some((snap, applied, revision)) = self.snapshot_of(uri) else {
+                return Ok(None);
+            };
+            if !snap.is_waiting(applied.file)? || std::time::Instant::now() > give_up {
+                return Ok(Some((snap, applied, revision)));
+            }
+            drop(snap);
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+    }
+
     /// The open programs (not expression files) the host holds. Blocking.
     pub fn open_programs(&self) -> Vec<FileId> {
         let analysis = self.sync();
@@ -475,7 +550,7 @@ impl Shared {
     ) -> Result<Option<T>, QueryError>
     where
         T: Send + 'static,
-        F: FnOnce(&mut Ctx<'_>) -> Cancellable<T> + Send + 'static,
+        F: FnMut(&mut Ctx<'_>) -> Cancellable<T> + Send + 'static,
     {
         let (enc, caps, config) = {
             let mut world = self.lock();
@@ -488,27 +563,39 @@ impl Shared {
         let uri = uri.clone();
         let hook = test_hook(self, what);
         let shared = self.clone();
+        let mut f = f;
         blocking(move || {
             hook();
-            let programs = shared.open_programs();
-            let Some((snap, applied, revision)) = shared.snapshot_of(&uri) else {
-                return Ok(None);
-            };
-            let texts = Texts::new(&snap, Some((applied.file, applied.index.clone())));
-            let mut cx = Ctx {
-                snap: &snap,
-                file: applied.file,
-                uri,
-                version: applied.version,
-                revision,
-                index: applied.index,
-                enc,
-                caps,
-                config,
-                texts,
-                programs,
-            };
-            f(&mut cx).map(Some)
+            // A query cancelled by a change that is not the user's (a
+            // file read from disk arrived) runs again on the new state.
+            let mut retries = 3;
+            loop {
+                let programs = shared.open_programs();
+                let Some((snap, applied, revision)) = shared.settled_snapshot_of(&uri)? else {
+                    return Ok(None);
+                };
+                let version = applied.version;
+                let texts = Texts::new(&snap, Some((applied.file, applied.index.clone())));
+                let mut cx = Ctx {
+                    snap: &snap,
+                    file: applied.file,
+                    uri: uri.clone(),
+                    version,
+                    revision,
+                    index: applied.index,
+                    enc,
+                    caps,
+                    config: config.clone(),
+                    texts,
+                    programs,
+                };
+                match f(&mut cx) {
+                    Err(_) if retries > 0 && shared.lock().is_current(&uri, version) => {
+                        retries -= 1;
+                    }
+                    result => return result.map(Some),
+                }
+            }
         })
         .await
     }
