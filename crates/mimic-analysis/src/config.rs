@@ -329,6 +329,15 @@ impl Config {
         Config::from_project_toml_with(text, path, &NoProfileFiles)
     }
 
+    /// The profile file a project file's text names (its `profile` when it
+    /// is a path, see [`crate::files::is_profile_path`]), as written; `None`
+    /// for a built-in profile, no profile, or text that is not TOML.
+    pub fn profile_path_in(text: &str) -> Option<String> {
+        let table: toml::Table = toml::from_str(text).ok()?;
+        let profile = table.get("profile")?.as_str()?;
+        crate::files::is_profile_path(profile).then(|| profile.to_string())
+    }
+
     /// Reads a project file's text; a `profile` given by path is read
     /// through `profiles` (relative to the project file's folder).
     pub fn from_project_toml_with(

@@ -41,8 +41,10 @@ impl Snapshot {
             |db, f| {
                 let links = f.links(db);
                 db::is_reading(db, f)
+                    || db::profile_is_reading(db, &links)
                     || links.xprs.values().any(|x| db::is_reading(db, *x))
-                    || links.configs.iter().any(|c| db::is_reading(db, *c))
+                    || (links.configs.iter())
+                        .any(|c| db::is_reading(db, *c) || db::profile_is_reading(db, &c.links(db)))
             },
         )
     }

@@ -11,7 +11,8 @@ use std::sync::{Arc, Mutex};
 use mimic_analysis::config::{Config, ConfigError, PROJECT_FILE};
 use mimic_analysis::files::code_of;
 use mimic_analysis::{
-    Code, ExpressionFile, ExpressionLoader, LoadError, ReadError, parse_expression_file,
+    Code, ExpressionFile, ExpressionLoader, LoadError, ProfileLoader, ReadError,
+    parse_expression_file,
 };
 use mimic_syntax::Parse;
 
@@ -71,6 +72,56 @@ pub(crate) struct Links {
     pub(crate) configs: Vec<SourceFile>,
     /// Why the `root` or `allowRead` setting could not be used, if so.
     pub(crate) setting_problem: Option<String>,
+    /// The profile file it names (a project file's `profile`; for a
+    /// program or an expression file, the `profile` setting), when that is
+    /// a path: as written, and its input or why it may not be read.
+    pub(crate) profile: Option<ProfileLink>,
+}
+
+/// A profile file named by path.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub(crate) struct ProfileLink {
+    /// The path as written.
+    pub(crate) written: String,
+    /// The path it names.
+    pub(crate) path: PathBuf,
+    /// Its input, or why it may not be read (outside the rules).
+    pub(crate) file: Result<SourceFile, ReadError>,
+}
+
+/// Reads profile files through the database: the one a file's links name.
+struct DbProfiles<'a> {
+    db: &'a dyn salsa::Database,
+    link: Option<&'a ProfileLink>,
+}
+
+impl ProfileLoader for DbProfiles<'_> {
+    fn load_profile(&self, path: &str) -> Result<Arc<str>, LoadError> {
+        let Some(link) = self.link.filter(|l| l.written == path) else {
+            return Err(format!("`{path}` is not known to the editor").into());
+        };
+        let file = link.file.clone()?;
+        read_result(self.db, file)
+    }
+
+    fn path_of(&self, path: &str) -> PathBuf {
+        match self.link {
+            Some(link) if link.written == path => link.path.clone(),
+            _ => PathBuf::from(path),
+        }
+    }
+}
+
+/// The text of a file read from disk, or why there is none.
+fn read_result(db: &dyn salsa::Database, file: SourceFile) -> Result<Arc<str>, LoadError> {
+    if let Some(text) = file.text(db) {
+        return Ok(text);
+    }
+    Err(match file.unread(db) {
+        Some(Unread::Failed(error)) => error.into(),
+        Some(Unread::Reading) => LoadError::from("the file is still being read".to_string()),
+        Some(Unread::NotRead) | None => ReadError::Missing.into(),
+    })
 }
 
 /// Why the host has no text of a file from disk, or not its latest.
@@ -113,6 +164,15 @@ pub(crate) struct SourceFile {
 /// Whether a read of `file` is under way.
 pub(crate) fn is_reading(db: &dyn salsa::Database, file: SourceFile) -> bool {
     file.unread(db) == Some(Unread::Reading)
+}
+
+/// Whether a read of the profile file that `links` name is under way.
+pub(crate) fn profile_is_reading(db: &dyn salsa::Database, links: &Links) -> bool {
+    links
+        .profile
+        .as_ref()
+        .and_then(|p| p.file.as_ref().ok())
+        .is_some_and(|f| is_reading(db, *f))
 }
 
 /// Whether an entry named like `file` exists on disk as far as the host
@@ -183,9 +243,15 @@ pub(crate) fn project_toml(
     db: &dyn salsa::Database,
     file: SourceFile,
 ) -> Arc<Result<Config, ConfigError>> {
-    Arc::new(Config::from_project_toml(
+    let links = file.links(db);
+    let profiles = DbProfiles {
+        db,
+        link: links.profile.as_ref(),
+    };
+    Arc::new(Config::from_project_toml_with(
         &text_of(db, file),
         Some(file.path(db)),
+        &profiles,
     ))
 }
 
@@ -244,7 +310,7 @@ pub(crate) fn project_config(db: &dyn salsa::Database, file: SourceFile) -> Arc<
         match &*project_toml(db, toml) {
             Ok(config) => result.config = config.clone(),
             Err(error) => result.problems.push(ConfigProblem {
-                code: Code::ConfigError,
+                code: error.code,
                 message: format!(
                     "the project file `{}` is invalid: {}",
                     toml.path(db).display(),
@@ -258,7 +324,11 @@ pub(crate) fn project_config(db: &dyn salsa::Database, file: SourceFile) -> Arc<
         }
     }
     let settings = Workspace::get(db).settings(db);
-    for error in settings.overrides.apply(&mut result.config) {
+    let profiles = DbProfiles {
+        db,
+        link: links.profile.as_ref(),
+    };
+    for error in settings.overrides.apply_with(&mut result.config, &profiles) {
         result.problems.push(ConfigProblem {
             code: Code::ConfigError,
             message: format!("the `{}` setting: {}", error.setting.key(), error.message),
@@ -284,14 +354,7 @@ impl ExpressionLoader for DbLoader<'_> {
         let Some(&file) = self.links.xprs.get(path) else {
             return Err(format!("`{path}` is not known to the editor").into());
         };
-        if let Some(text) = file.text(self.db) {
-            return Ok(text);
-        }
-        Err(match file.unread(self.db) {
-            Some(Unread::Failed(error)) => error.into(),
-            Some(Unread::Reading) => LoadError::from("the file is still being read".to_string()),
-            Some(Unread::NotRead) | None => ReadError::Missing.into(),
-        })
+        read_result(self.db, file)
     }
 }
 

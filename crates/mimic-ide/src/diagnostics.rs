@@ -120,7 +120,7 @@ pub(crate) fn diagnostics(db: &dyn salsa::Database, file: SourceFile) -> Arc<Vec
                 out.push(IdeDiagnostic {
                     range,
                     severity: Severity::Error,
-                    code: Code::ConfigError,
+                    code: error.code,
                     message: error.message.clone(),
                     help: None,
                     related: Vec::new(),

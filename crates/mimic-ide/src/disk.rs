@@ -86,6 +86,12 @@ impl Rules<'_> {
         }
     }
 
+    /// A path of a setting (the `profile` file), made absolute for a file
+    /// in `dir`.
+    pub(crate) fn setting_path(&self, dir: &Path, path: &Path) -> PathBuf {
+        self.resolve(dir, path)
+    }
+
     /// The `root` setting, made absolute for a file in `dir`.
     fn root(&self, dir: &Path) -> Option<PathBuf> {
         self.overrides.root.as_deref().map(|r| self.resolve(dir, r))

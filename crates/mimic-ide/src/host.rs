@@ -6,14 +6,16 @@ use std::panic::AssertUnwindSafe;
 use std::path::{Component, Path, PathBuf};
 use std::sync::{Arc, Mutex, Weak};
 
-use mimic_syntax::ast::Definition;
 use salsa::{Database as _, Setter};
 
 use mimic_analysis::{ReadError, ReadPolicy};
 
 use crate::db::{self, Database, FileKind, Links, SourceFile, Unread, Workspace, file_kind};
-use crate::disk::{DiskRead, Rules};
+use crate::disk::DiskRead;
 use crate::{FileId, Settings};
+
+#[path = "host_links.rs"]
+mod links;
 
 /// The result of a query on a [`Snapshot`] after the host changed.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -206,6 +208,7 @@ impl AnalysisHost {
         let before = workspace.settings(&self.db);
         if *before != settings {
             let rules_changed = before.overrides.root != settings.overrides.root
+                || before.overrides.profile != settings.overrides.profile
                 || before.overrides.allow_read != settings.overrides.allow_read
                 || before.overrides.max_file_bytes != settings.overrides.max_file_bytes;
             self.cancel_snapshots();
@@ -356,223 +359,6 @@ impl AnalysisHost {
             self.update_links(file);
         }
         file
-    }
-
-    /// Re-reads a file from disk if some program may read it; else forgets
-    /// its text.
-    fn reload(&mut self, file: SourceFile) {
-        self.cancel_snapshots();
-        if self.disk.contains_key(&file.id(&self.db)) {
-            self.start_read(file);
-        } else {
-            if file.text(&self.db).is_some() {
-                file.set_text(&mut self.db).to(None);
-                file.set_reparsed(&mut self.db).to(None);
-            }
-            self.set_unread(file, Some(Unread::NotRead));
-        }
-        self.update_links(file);
-    }
-
-    /// Sets why `file` has no text (when it changed).
-    fn set_unread(&mut self, file: SourceFile, unread: Option<Unread>) {
-        if file.unread(&self.db) != unread {
-            file.set_unread(&mut self.db).to(unread);
-        }
-    }
-
-    /// Asks for a new read of `file` (under the rules it was linked with);
-    /// its previous text stays until the result comes.
-    fn start_read(&mut self, file: SourceFile) {
-        let id = file.id(&self.db);
-        let Some((policy, generation)) = self.disk.get_mut(&id) else {
-            return;
-        };
-        *generation += 1;
-        let read = DiskRead::new(id, *generation, file.path(&self.db).clone(), policy.clone());
-        self.reads.push(read);
-        self.set_unread(file, Some(Unread::Reading));
-    }
-
-    /// Runs the queued reads here and now, unless the caller runs them.
-    fn run_reads(&mut self) {
-        while !self.deferred && !self.reads.is_empty() {
-            for read in std::mem::take(&mut self.reads) {
-                let result = read.read();
-                if self.disk.get(&read.file).map(|d| d.1) == Some(read.generation)
-                    && !self.open.contains(&read.file)
-                    && let Some(&file) = self.files.get(read.file.0 as usize)
-                {
-                    self.store_read(file, result);
-                }
-            }
-        }
-    }
-
-    /// Records the result of a read; a project file that appeared or
-    /// vanished changes the rules of the programs below it.
-    fn store_read(&mut self, file: SourceFile, result: Result<String, ReadError>) {
-        let was_present = db::is_present(&self.db, file);
-        let (text, unread) = match result {
-            Ok(text) => (Some(Arc::<str>::from(text)), None),
-            Err(error) => (None, Some(Unread::Failed(error))),
-        };
-        if file.text(&self.db) != text {
-            file.set_text(&mut self.db).to(text);
-            file.set_reparsed(&mut self.db).to(None);
-        }
-        self.set_unread(file, unread);
-        if file_kind(file.path(&self.db)) == FileKind::Project
-            && was_present != db::is_present(&self.db, file)
-        {
-            self.rules_changed();
-        }
-    }
-
-    /// The input of `path`, which the rules `policy` allow reading, read
-    /// from disk (queued) if it was not read yet and is not open.
-    fn link_disk(&mut self, path: &Path, policy: ReadPolicy) -> SourceFile {
-        let file = self.ensure(path);
-        let id = file.id(&self.db);
-        // Read when never read, or again when the rules changed (a new
-        // size limit, a grant).
-        let read = match self.disk.get_mut(&id) {
-            Some(entry) if entry.0 == policy => false,
-            Some(entry) => {
-                entry.0 = policy;
-                true
-            }
-            None => {
-                self.disk.insert(id, (policy, 0));
-                true
-            }
-        };
-        let never_read = file.unread(&self.db) == Some(Unread::NotRead);
-        if !self.open.contains(&id) && (read || never_read) {
-            self.start_read(file);
-        }
-        file
-    }
-
-    /// The input of `path`, in a folder that cannot be read (it does not
-    /// exist): an open document, or a missing file.
-    fn link_missing(&mut self, path: &Path) -> SourceFile {
-        let file = self.ensure(path);
-        if file.unread(&self.db) == Some(Unread::NotRead) {
-            self.set_unread(file, Some(Unread::Failed(ReadError::Missing)));
-        }
-        file
-    }
-
-    /// The rules of what may be read changed: every file's links are made
-    /// again.
-    fn rules_changed(&mut self) {
-        self.epoch += 1;
-        let relink: Vec<SourceFile> = (self.files.iter())
-            .filter(|f| {
-                self.open.contains(&f.id(&self.db))
-                    || file_kind(f.path(&self.db)) == FileKind::Expression
-            })
-            .copied()
-            .collect();
-        for file in relink {
-            self.update_links(file);
-        }
-    }
-
-    /// Registers the files `file` reads, as the rules allow, and records
-    /// them in its links. Touches the file system (paths are resolved) only
-    /// when the `defxpr` paths or the rules changed.
-    fn update_links(&mut self, file: SourceFile) {
-        let path = file.path(&self.db).clone();
-        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let kind = file_kind(&path);
-        let mut written: Vec<String> = Vec::new();
-        if kind == FileKind::Program {
-            let parse = db::parse(&self.db, file);
-            for definition in parse.tree().definitions() {
-                if let Definition::Xpr(x) = definition
-                    && let Some(name) = x.path()
-                    && !written.contains(&name)
-                {
-                    written.push(name);
-                }
-            }
-        }
-        let id = file.id(&self.db);
-        let key = (written, self.epoch);
-        if self.link_keys.get(&id) == Some(&key) {
-            return;
-        }
-        let overrides = Workspace::get(&self.db)
-            .settings(&self.db)
-            .overrides
-            .clone();
-        let folders = self.folders.clone();
-        let rules = Rules {
-            overrides: &overrides,
-            folders: &folders,
-        };
-        let mut links = Links::default();
-        for candidate in rules.candidates(&dir) {
-            let config = if candidate == path {
-                file
-            } else if let Ok(policy) = rules.candidate_policy(&candidate) {
-                self.link_disk(&candidate, policy)
-            } else {
-                // Its folder is missing (or the settings are unusable,
-                // which the program's own rules report).
-                self.link_missing(&candidate)
-            };
-            links.configs.push(config);
-        }
-        if kind == FileKind::Program {
-            let project = (links.configs.iter())
-                .find(|c| db::is_present(&self.db, **c))
-                .map(|c| c.path(&self.db).clone());
-            // The rules, or — when the root folder does not exist (a
-            // document that is not on disk) — the root itself: only open
-            // documents can be under it, and nothing is read.
-            let policy = match rules.program_policy(&dir, project.as_deref()) {
-                Ok(policy) => Ok(policy),
-                Err(error) => {
-                    if error.setting != mimic_analysis::Setting::Root || overrides.root.is_some() {
-                        links.setting_problem = Some(format!(
-                            "the `{}` setting: {}",
-                            error.setting.key(),
-                            error.message
-                        ));
-                    }
-                    ReadPolicy::new(&dir).map_err(|_| {
-                        normalize(&mimic_files::project_root(None, project.as_deref(), &dir))
-                    })
-                }
-            };
-            for name in &key.0 {
-                let full = dir.join(name);
-                let target = match &policy {
-                    Ok(policy) if policy.resolve(&full).is_some() => {
-                        Some(self.link_disk(&full, policy.clone()))
-                    }
-                    Err(root) if normalize(&full).starts_with(root) => {
-                        Some(self.link_missing(&full))
-                    }
-                    _ => None,
-                };
-                match target {
-                    Some(target) => {
-                        links.xprs.insert(name.clone(), target);
-                    }
-                    None => {
-                        links.refused.insert(name.clone(), ReadError::OutsideRoot);
-                    }
-                }
-            }
-        }
-        self.link_keys.insert(id, key);
-        if *file.links(&self.db) != links {
-            file.set_links(&mut self.db).to(Arc::new(links));
-        }
     }
 
     /// Whether `file` is open in the editor.

@@ -254,3 +254,62 @@ fn deferred_reads_wait_for_their_results_and_a_timeout_is_an_error() {
     assert!(!host.snapshot().is_waiting(file).unwrap());
     assert_eq!(diagnostics(&host, &program), Vec::<String>::new());
 }
+
+const STUDIO: &str = "[parameters.smile]\nmin = 0\nmax = 1\n";
+
+#[test]
+fn a_profile_given_by_path_is_read_under_the_rules() {
+    let dir = temp_dir("profile");
+    std::fs::create_dir_all(dir.join("faces")).unwrap();
+    std::fs::write(dir.join("faces/studio.toml"), STUDIO).unwrap();
+    let program = dir.join("p.mimic");
+    let text = "main { smile <in=1,value=0.5>; frown <in=1,value=1>; }\n";
+    let unknown_frown = |codes: &[String]| {
+        codes.len() == 1 && codes[0].starts_with("E0101 ") && codes[0].contains("frown")
+    };
+    // Named by the project file, relative to its folder.
+    std::fs::write(dir.join("mimic.toml"), "profile = \"faces/studio.toml\"\n").unwrap();
+    let mut host = AnalysisHost::new();
+    host.set_workspace_folders(std::slice::from_ref(&dir));
+    host.set_file_text(&program, Arc::from(text));
+    let codes = diagnostics(&host, &program);
+    assert!(unknown_frown(&codes), "{codes:?}");
+    // Named by the setting, relative to the workspace folder.
+    std::fs::remove_file(dir.join("mimic.toml")).unwrap();
+    host.file_changed_on_disk(&dir.join("mimic.toml"));
+    assert_eq!(diagnostics(&host, &program), Vec::<String>::new());
+    host.set_settings(with_overrides(Overrides {
+        profile: Some("faces/studio.toml".into()),
+        ..Overrides::default()
+    }));
+    let codes = diagnostics(&host, &program);
+    assert!(unknown_frown(&codes), "{codes:?}");
+    // A profile file outside the project is never read.
+    host.set_settings(with_overrides(Overrides {
+        profile: Some("/etc/passwd.toml".into()),
+        ..Overrides::default()
+    }));
+    let codes = diagnostics(&host, &program);
+    assert!(
+        codes
+            .iter()
+            .any(|c| c.starts_with("E0701 the `profile` setting: ")
+                && c.contains("outside the project root")),
+        "{codes:?}"
+    );
+    assert_eq!(host.file_id(Path::new("/etc/passwd.toml")), None);
+    // A project file naming one outside: its read error's code.
+    host.set_settings(Settings::default());
+    std::fs::write(dir.join("mimic.toml"), "profile = \"../studio.toml\"\n").unwrap();
+    host.file_changed_on_disk(&dir.join("mimic.toml"));
+    let toml = host.file_id(&dir.join("mimic.toml")).unwrap();
+    let codes: Vec<String> = (host.snapshot().diagnostics(toml).unwrap().iter())
+        .map(|d| format!("{} {}", d.code, d.message))
+        .collect();
+    assert!(
+        codes.len() == 1
+            && codes[0].starts_with("E0405 ")
+            && codes[0].contains("outside the project root"),
+        "{codes:?}"
+    );
+}

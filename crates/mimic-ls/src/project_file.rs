@@ -28,15 +28,22 @@ pub fn is_project_file(uri: &Uri) -> bool {
         .is_some_and(|name| name == PROJECT_FILE)
 }
 
+/// Whether `d` is an error of a project file: `E0701`, or a file it names
+/// (a profile) that cannot be read (`E0400`, `E0405`–`E0408`).
 fn is_config_error(d: &Diagnostic) -> bool {
-    d.code
-        == Some(NumberOrString::String(
-            Code::ConfigError.as_str().to_owned(),
-        ))
+    const CODES: [Code; 6] = [
+        Code::ConfigError,
+        Code::XprUnreadable,
+        Code::FileOutsideRoot,
+        Code::NotRegularFile,
+        Code::FileTooLarge,
+        Code::ReadTimedOut,
+    ];
+    matches!(&d.code, Some(NumberOrString::String(code)) if CODES.iter().any(|c| c.as_str() == code))
 }
 
-/// The project file a program's diagnostic is about, if it is E0701 with
-/// a related location in a project file.
+/// The project file a program's diagnostic is about, if it is a project
+/// file error with a related location in a project file.
 fn project_of(d: &Diagnostic) -> Option<&Uri> {
     if !is_config_error(d) {
         return None;

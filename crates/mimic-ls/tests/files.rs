@@ -220,3 +220,34 @@ fn a_stuck_read_times_out_and_delays_only_the_documents_that_name_it() {
     );
     assert!(c.shutdown().success());
 }
+
+#[test]
+fn a_profile_file_named_by_the_project_is_read_or_refused_in_the_project_file() {
+    let (_dir, base) = folder();
+    let root = base.join("project");
+    std::fs::create_dir_all(root.join("faces")).expect("mkdir");
+    std::fs::write(
+        root.join("faces/studio.toml"),
+        "[parameters.smile]\nmin = 0\nmax = 1\n",
+    )
+    .expect("write");
+    std::fs::write(root.join("mimic.toml"), "profile = \"faces/studio.toml\"\n").expect("write");
+    let mut c = start(&[], &root, json!({}));
+    let program = "main { smile <in=1,value=0.5>; frown <in=1,value=1>; }\n";
+    let uri = open(&mut c, &root, "p.mimic", program);
+    let (_, diags) = first_diagnostics(&mut c, &uri, Duration::from_secs(20));
+    assert_eq!(codes(&diags), ["E0101"], "{diags:?}");
+    assert!(first_line(&diags[0]).contains("frown"), "{diags:?}");
+    assert!(c.shutdown().success());
+    // Outside the project: the error is the project file's, published there.
+    std::fs::write(base.join("studio.toml"), "[parameters.frown]\n").expect("write");
+    std::fs::write(root.join("mimic.toml"), "profile = \"../studio.toml\"\n").expect("write");
+    let mut c = start(&[], &root, json!({}));
+    let uri = open(&mut c, &root, "p.mimic", program);
+    let toml = file_uri(&root.join("mimic.toml"));
+    let (_, diags) = first_diagnostics(&mut c, &toml, Duration::from_secs(20));
+    assert_eq!(codes(&diags), ["E0405"], "{diags:?}");
+    let (_, diags) = first_diagnostics(&mut c, &uri, Duration::from_secs(20));
+    assert!(codes(&diags).iter().all(|c| c != "E0405"), "{diags:?}");
+    assert!(c.shutdown().success());
+}
