@@ -6,11 +6,16 @@ use std::panic::AssertUnwindSafe;
 use std::path::{Component, Path, PathBuf};
 use std::sync::{Arc, Mutex, Weak};
 
-use mimic_syntax::ast::Definition;
 use salsa::{Database as _, Setter};
 
-use crate::db::{self, Database, FileKind, Links, SourceFile, Workspace, file_kind};
+use mimic_analysis::{ReadError, ReadPolicy};
+
+use crate::db::{self, Database, FileKind, Links, SourceFile, Unread, Workspace, file_kind};
+use crate::disk::DiskRead;
 use crate::{FileId, Settings};
+
+#[path = "host_links.rs"]
+mod links;
 
 /// The result of a query on a [`Snapshot`] after the host changed.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -47,6 +52,22 @@ pub struct AnalysisHost {
     open: HashSet<FileId>,
     /// The snapshots that may still hold a database handle.
     snapshots: Mutex<Vec<Weak<SnapshotInner>>>,
+    /// The workspace folders, normalised: where the walk up for
+    /// `mimic.toml` stops, and what relative settings are relative to.
+    folders: Vec<PathBuf>,
+    /// Whether the caller runs the disk reads ([`AnalysisHost::take_disk_reads`]).
+    deferred: bool,
+    /// Reads asked for and not taken yet.
+    reads: Vec<DiskRead>,
+    /// Per file read from disk: the rules it is read under and the
+    /// generation of its latest read (older results are dropped).
+    disk: HashMap<FileId, (ReadPolicy, u64)>,
+    /// Per file: what its links were made from (the `defxpr` paths and the
+    /// rules' epoch), so that an edit that keeps them touches no file.
+    link_keys: HashMap<FileId, (Vec<String>, u64)>,
+    /// Counts the changes of the rules of what may be read: settings,
+    /// workspace folders, a project file appearing or vanishing.
+    epoch: u64,
 }
 
 impl Default for AnalysisHost {
@@ -85,12 +106,6 @@ fn floor_char_boundary(text: &str, offset: u32) -> usize {
     offset
 }
 
-/// The contents of a file on disk, `None` when missing or not UTF-8.
-fn read_disk(path: &Path) -> Option<Arc<str>> {
-    let bytes = std::fs::read(path).ok()?;
-    String::from_utf8(bytes).ok().map(Arc::from)
-}
-
 impl AnalysisHost {
     /// An empty host with default settings.
     pub fn new() -> AnalysisHost {
@@ -102,6 +117,12 @@ impl AnalysisHost {
             files: Arc::new(Vec::new()),
             open: HashSet::new(),
             snapshots: Mutex::new(Vec::new()),
+            folders: Vec::new(),
+            deferred: false,
+            reads: Vec::new(),
+            disk: HashMap::new(),
+            link_keys: HashMap::new(),
+            epoch: 0,
         }
     }
 
@@ -116,7 +137,9 @@ impl AnalysisHost {
             file.set_text(&mut self.db).to(Some(text));
             file.set_reparsed(&mut self.db).to(None);
         }
+        self.set_unread(file, None);
         self.update_links(file);
+        self.run_reads();
         id
     }
 
@@ -150,7 +173,9 @@ impl AnalysisHost {
             file.set_text(&mut self.db).to(Some(Arc::from(text)));
             file.set_reparsed(&mut self.db).to(parse);
         }
+        self.set_unread(file, None);
         self.update_links(file);
+        self.run_reads();
         id
     }
 
@@ -162,6 +187,7 @@ impl AnalysisHost {
         };
         self.open.remove(&file.id(&self.db));
         self.reload(file);
+        self.run_reads();
     }
 
     /// A file changed, appeared or vanished on disk (file watcher); re-read
@@ -172,16 +198,72 @@ impl AnalysisHost {
         };
         if !self.open.contains(&file.id(&self.db)) {
             self.reload(file);
+            self.run_reads();
         }
     }
 
     /// Replaces the settings.
     pub fn set_settings(&mut self, settings: Settings) {
         let workspace = Workspace::get(&self.db);
-        if *workspace.settings(&self.db) != settings {
+        let before = workspace.settings(&self.db);
+        if *before != settings {
+            let rules_changed = before.overrides.root != settings.overrides.root
+                || before.overrides.profile != settings.overrides.profile
+                || before.overrides.allow_read != settings.overrides.allow_read
+                || before.overrides.max_file_bytes != settings.overrides.max_file_bytes;
             self.cancel_snapshots();
             workspace.set_settings(&mut self.db).to(settings);
+            if rules_changed {
+                self.rules_changed();
+                self.run_reads();
+            }
         }
+    }
+
+    /// Sets the workspace folders (the server's `initialize`): the walk up
+    /// for `mimic.toml` never goes above the one holding a document, and
+    /// the `root` and `allowRead` settings are relative to it.
+    pub fn set_workspace_folders(&mut self, folders: &[PathBuf]) {
+        let folders: Vec<PathBuf> = folders.iter().map(|f| normalize(f)).collect();
+        if folders != self.folders {
+            self.cancel_snapshots();
+            self.folders = folders;
+            self.rules_changed();
+            self.run_reads();
+        }
+    }
+
+    /// With `true`, the host no longer reads files from disk itself: it
+    /// queues the reads for [`AnalysisHost::take_disk_reads`], and the
+    /// documents that need them wait ([`Snapshot::is_waiting`]) until their
+    /// results come back through [`AnalysisHost::finish_disk_read`]. A
+    /// server does this to read off its locks, with a timeout. By default
+    /// (`false`) every change reads what it needs before returning.
+    pub fn set_deferred_reads(&mut self, deferred: bool) {
+        self.deferred = deferred;
+        self.run_reads();
+    }
+
+    /// The disk reads asked for since the last call (with deferred reads).
+    pub fn take_disk_reads(&mut self) -> Vec<DiskRead> {
+        std::mem::take(&mut self.reads)
+    }
+
+    /// The result of a read from [`AnalysisHost::take_disk_reads`]. A result
+    /// for a file opened in the editor meanwhile, or overtaken by a newer
+    /// read of the same file, is dropped.
+    pub fn finish_disk_read(&mut self, read: &DiskRead, result: Result<String, ReadError>) {
+        if self.open.contains(&read.file)
+            || self.disk.get(&read.file).map(|d| d.1) != Some(read.generation)
+        {
+            return;
+        }
+        let Some(&file) = self.files.get(read.file.0 as usize) else {
+            return;
+        };
+        self.cancel_snapshots();
+        self.store_read(file, result);
+        self.run_reads();
     }
 
     /// The id of a known file.
@@ -257,16 +339,16 @@ impl AnalysisHost {
         }
     }
 
-    /// The input of `path`, created (from disk) when new.
+    /// The input of `path`, created (not read) when new.
     fn ensure(&mut self, path: &Path) -> SourceFile {
         let path = normalize(path);
         if let Some(&file) = self.by_path.get(&path) {
             return file;
         }
         let id = FileId(self.files.len() as u32);
-        let text = read_disk(&path);
         let links = Arc::new(Links::default());
-        let file = SourceFile::new(&self.db, id, path.clone(), text, links, None);
+        let unread = Some(Unread::NotRead);
+        let file = SourceFile::new(&self.db, id, path.clone(), None, links, None, unread);
         Arc::make_mut(&mut self.files).push(file);
         self.by_path.insert(path.clone(), file);
         // An expression file is checked against the profile of its own
@@ -277,47 +359,6 @@ impl AnalysisHost {
             self.update_links(file);
         }
         file
-    }
-
-    /// Re-reads a file from disk.
-    fn reload(&mut self, file: SourceFile) {
-        self.cancel_snapshots();
-        let text = read_disk(file.path(&self.db));
-        if file.text(&self.db) != text {
-            file.set_text(&mut self.db).to(text);
-            file.set_reparsed(&mut self.db).to(None);
-        }
-        self.update_links(file);
-    }
-
-    /// Registers the files `file` reads and records them in its links.
-    fn update_links(&mut self, file: SourceFile) {
-        let path = file.path(&self.db).clone();
-        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let mut links = Links::default();
-        for folder in dir.ancestors() {
-            let candidate = folder.join(mimic_analysis::config::PROJECT_FILE);
-            if candidate != path {
-                links.configs.push(self.ensure(&candidate));
-            } else {
-                links.configs.push(file);
-            }
-        }
-        if file_kind(&path) == FileKind::Program {
-            let parse = db::parse(&self.db, file);
-            for definition in parse.tree().definitions() {
-                if let Definition::Xpr(x) = definition
-                    && let Some(written) = x.path()
-                    && !links.xprs.contains_key(&written)
-                {
-                    let target = self.ensure(&dir.join(&written));
-                    links.xprs.insert(written, target);
-                }
-            }
-        }
-        if *file.links(&self.db) != links {
-            file.set_links(&mut self.db).to(Arc::new(links));
-        }
     }
 
     /// Whether `file` is open in the editor.
