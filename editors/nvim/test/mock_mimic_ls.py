@@ -180,9 +180,10 @@ def handle(msg):
         return {"contents": {"kind": "markdown", "value": value}} if value else None
     elif method == "textDocument/codeLens":
         zero = {"line": 2, "character": 0}
+        # As the server does: the lens on `main` opens the live preview.
         return [{"range": {"start": zero, "end": zero},
-                 "command": {"title": "sequence 0 s → 262 s", "command": "mimic.compile",
-                             "arguments": [{"uri": params["textDocument"]["uri"], "format": "json"}]}}]
+                 "command": {"title": "main · sequence 0 s → 262 s · preview", "command": "mimic.preview",
+                             "arguments": [{"uri": params["textDocument"]["uri"]}]}}]
     elif method == "textDocument/codeAction":
         uri = params["textDocument"]["uri"]
         actions = []
