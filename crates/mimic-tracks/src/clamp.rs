@@ -153,15 +153,7 @@ impl<'a> Clamp<'a> {
             {
                 // Inside at `before`, outside at (or just before) `from`.
                 sweep.advance(before);
-                let (mut inside, mut beyond) = (before.nanos(), run.from.nanos());
-                while beyond - inside > 1 {
-                    let mid = inside + (beyond - inside) / 2;
-                    if outside(&sweep, mid) {
-                        beyond = mid;
-                    } else {
-                        inside = mid;
-                    }
-                }
+                let beyond = crossing(before.nanos(), run.from.nanos(), |t| outside(&sweep, t));
                 run.from = Time::from_nanos(beyond);
             }
             if let Some(after) = after
@@ -169,20 +161,28 @@ impl<'a> Clamp<'a> {
             {
                 // Outside at `to`, inside at (and just before) `after`.
                 sweep.advance(run.to);
-                let (mut beyond, mut inside) = (run.to.nanos(), after.nanos());
-                while inside - beyond > 1 {
-                    let mid = beyond + (inside - beyond) / 2;
-                    if outside(&sweep, mid) {
-                        beyond = mid;
-                    } else {
-                        inside = mid;
-                    }
-                }
+                let beyond = crossing(after.nanos(), run.to.nanos(), |t| outside(&sweep, t));
                 run.to = Time::from_nanos(beyond);
             }
             out.push(run);
         }
     }
+}
+
+/// The instant, to the nanosecond, where `outside` starts to hold, between
+/// `inside` (where it does not) and `beyond` (where it does), in either
+/// order: bisection, always halving at the lower instant plus half the gap.
+fn crossing(mut inside: i64, mut beyond: i64, outside: impl Fn(i64) -> bool) -> i64 {
+    while inside.abs_diff(beyond) > 1 {
+        let (low, high) = (inside.min(beyond), inside.max(beyond));
+        let mid = low + (high - low) / 2;
+        if outside(mid) {
+            beyond = mid;
+        } else {
+            inside = mid;
+        }
+    }
+    beyond
 }
 
 /// How far `v` lies outside `[min, max]`, and the bound it is clamped to.
