@@ -112,6 +112,29 @@ pub(crate) fn program_folder(path: &Path) -> PathBuf {
     }
 }
 
+/// Runs `f` on the program at `path` once loaded; a program that cannot be
+/// loaded ends with the exit [`load`] gives.
+pub fn with_loaded(path: &Path, args: &CompileArgs, f: impl FnOnce(&Loaded) -> Exit) -> Exit {
+    match load(path, args) {
+        Ok(loaded) => f(&loaded),
+        Err(exit) => exit,
+    }
+}
+
+/// Runs `f` on the program at `path`, its resolved form and its tracks
+/// once it compiles; otherwise its diagnostics are reported and the exit
+/// is [`Exit::Errors`] (or the exit of a failed load).
+pub fn with_tracks(
+    path: &Path,
+    args: &CompileArgs,
+    f: impl FnOnce(&Loaded, &mimic_analysis::ResolvedProgram, mimic_tracks::Tracks) -> Exit,
+) -> Exit {
+    with_loaded(path, args, |loaded| match loaded.compile_reporting() {
+        Some((program, tracks)) => f(loaded, program, tracks),
+        None => Exit::Errors,
+    })
+}
+
 /// Reads, configures and analyses `path`; on an I/O, usage or
 /// configuration error prints it and returns the exit status.
 ///

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use crate::Exit;
-use crate::driver::{CompileArgs, load};
+use crate::driver::{CompileArgs, with_tracks};
 
 /// Check MIMIC files and print their diagnostics.
 #[derive(clap::Args, Debug)]
@@ -27,13 +27,6 @@ pub fn run(args: &Args) -> Exit {
 }
 
 fn check_file(path: &std::path::Path, args: &CompileArgs) -> Exit {
-    let loaded = match load(path, args) {
-        Ok(loaded) => loaded,
-        Err(exit) => return exit,
-    };
     // Compiling finds what only the tracks show: clamped values, the limit.
-    match loaded.compile_reporting() {
-        Some(_) => Exit::Success,
-        None => Exit::Errors,
-    }
+    with_tracks(path, args, |_, _, _| Exit::Success)
 }

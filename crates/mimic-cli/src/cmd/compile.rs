@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use mimic_tracks::output::{Format, write_tracks_on};
 
 use crate::Exit;
-use crate::driver::{CompileArgs, emit_output, load};
+use crate::driver::{CompileArgs, emit_output, with_tracks};
 
 /// The output formats of `mimic compile`.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, Default)]
@@ -46,25 +46,20 @@ pub struct Args {
 /// Compiles; any error exits 1 with the diagnostics on stderr and writes
 /// nothing.
 pub fn run(args: &Args) -> Exit {
-    let loaded = match load(&args.file, &args.compile) {
-        Ok(loaded) => loaded,
-        Err(exit) => return exit,
-    };
-    let Some((_, tracks)) = loaded.compile_reporting() else {
-        return Exit::Errors;
-    };
-    let format = match args.format {
-        TracksFormat::Json => Format::Json,
-        TracksFormat::Csv => Format::Csv,
-        TracksFormat::Text => Format::Text,
-        TracksFormat::Livelink | TracksFormat::Gltf => {
-            return crate::pipelines::emit(args, &loaded, &tracks);
+    with_tracks(&args.file, &args.compile, |loaded, _, tracks| {
+        let format = match args.format {
+            TracksFormat::Json => Format::Json,
+            TracksFormat::Csv => Format::Csv,
+            TracksFormat::Text => Format::Text,
+            TracksFormat::Livelink | TracksFormat::Gltf => {
+                return crate::pipelines::emit(args, loaded, &tracks);
+            }
+        };
+        let jobs = loaded.options.jobs;
+        let write = |out: &mut dyn std::io::Write| write_tracks_on(&tracks, format, jobs, out);
+        if crate::terminal::compiles_to_terminal(args) {
+            return crate::terminal::print_or_note(args, write);
         }
-    };
-    let jobs = loaded.options.jobs;
-    let write = |out: &mut dyn std::io::Write| write_tracks_on(&tracks, format, jobs, out);
-    if crate::terminal::compiles_to_terminal(args) {
-        return crate::terminal::print_or_note(args, write);
-    }
-    emit_output(args.output.as_deref(), write)
+        emit_output(args.output.as_deref(), write)
+    })
 }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use mimic_tracks::plot::render_svg;
 
 use crate::Exit;
-use crate::driver::{CompileArgs, emit_output, load};
+use crate::driver::{CompileArgs, emit_output, with_tracks};
 use crate::render;
 
 /// Plot the tracks as SVG, like the paper's Figure 1.
@@ -27,19 +27,14 @@ pub struct Args {
 
 /// Compiles and plots; any error exits 1 and writes nothing.
 pub fn run(args: &Args) -> Exit {
-    let loaded = match load(&args.file, &args.compile) {
-        Ok(loaded) => loaded,
-        Err(exit) => return exit,
-    };
-    let Some((program, tracks)) = loaded.compile_reporting() else {
-        return Exit::Errors;
-    };
-    let lines = loaded.entry_lines();
-    match render_svg(program, &tracks, args.contributions, &|e| lines(e).0) {
-        Ok(svg) => emit_output(Some(&args.output), |out| out.write_all(svg.as_bytes())),
-        Err(message) => {
-            render::emit_plain_error(&format!("cannot draw the plot: {message}"));
-            Exit::Failure
+    with_tracks(&args.file, &args.compile, |loaded, program, tracks| {
+        let lines = loaded.entry_lines();
+        match render_svg(program, &tracks, args.contributions, &|e| lines(e).0) {
+            Ok(svg) => emit_output(Some(&args.output), |out| out.write_all(svg.as_bytes())),
+            Err(message) => {
+                render::emit_plain_error(&format!("cannot draw the plot: {message}"));
+                Exit::Failure
+            }
         }
-    }
+    })
 }

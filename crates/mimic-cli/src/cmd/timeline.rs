@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use mimic_tracks::output::{write_timeline_json, write_timeline_text};
 
 use crate::Exit;
-use crate::driver::{CompileArgs, emit_output, load};
+use crate::driver::{CompileArgs, emit_output, with_loaded};
 
 /// The output formats of `mimic timeline`.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, Default)]
@@ -33,17 +33,15 @@ pub struct Args {
 
 /// Prints the timeline; exits 1 on any error in the program.
 pub fn run(args: &Args) -> Exit {
-    let loaded = match load(&args.file, &args.compile) {
-        Ok(loaded) => loaded,
-        Err(exit) => return exit,
-    };
-    let has_errors = loaded.report(&[]);
-    let Some(program) = loaded.analysis.program.as_ref().filter(|_| !has_errors) else {
-        return Exit::Errors;
-    };
-    let lines = loaded.entry_lines();
-    emit_output(None, |out| match args.format {
-        TimelineFormat::Json => write_timeline_json(program, &lines, out),
-        TimelineFormat::Text => write_timeline_text(program, &lines, out),
+    with_loaded(&args.file, &args.compile, |loaded| {
+        let has_errors = loaded.report(&[]);
+        let Some(program) = loaded.analysis.program.as_ref().filter(|_| !has_errors) else {
+            return Exit::Errors;
+        };
+        let lines = loaded.entry_lines();
+        emit_output(None, |out| match args.format {
+            TimelineFormat::Json => write_timeline_json(program, &lines, out),
+            TimelineFormat::Text => write_timeline_text(program, &lines, out),
+        })
     })
 }
