@@ -67,14 +67,14 @@ impl<'a> Clamp<'a> {
         if self.min.is_none() && self.max.is_none() {
             return (value, left);
         }
-        self.apply_to_range(t, value, left, locate)
+        self.apply_to_range((t, value, left), locate)
     }
 
+    /// [`Clamp::apply`] for a parameter with a range: `sample` is the
+    /// instant, the value and the left limit.
     fn apply_to_range(
         &mut self,
-        t: Time,
-        value: f64,
-        left: f64,
+        (t, value, left): (Time, f64, f64),
         locate: impl FnOnce() -> Option<usize>,
     ) -> (f64, f64) {
         let (value_excess, left_excess) = (self.excess(value), self.excess(left));

@@ -137,26 +137,27 @@ fn pair(format: Format, name: &str, index: usize, t: Time, v: f64, out: &mut Vec
                 out.extend_from_slice(b", ");
             }
             out.push(b'[');
-            number_text::push_time(out, t);
-            out.extend_from_slice(b", ");
-            number_text::push_value(out, v);
+            time_and_value(out, t, b", ", v);
             out.push(b']');
         }
         Format::Csv => {
             out.extend_from_slice(name.as_bytes());
             out.push(b',');
-            number_text::push_time(out, t);
-            out.push(b',');
-            number_text::push_value(out, v);
+            time_and_value(out, t, b",", v);
             out.push(b'\n');
         }
         Format::Text => {
-            number_text::push_time(out, t);
-            out.push(b' ');
-            number_text::push_value(out, v);
+            time_and_value(out, t, b" ", v);
             out.push(b'\n');
         }
     }
+}
+
+/// `t`, `separator`, `v`.
+fn time_and_value(out: &mut Vec<u8>, t: Time, separator: &[u8], v: f64) {
+    number_text::push_time(out, t);
+    out.extend_from_slice(separator);
+    number_text::push_value(out, v);
 }
 
 /// What comes after the pairs of a track.
