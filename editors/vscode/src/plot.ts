@@ -3,20 +3,31 @@
 /** HTML of the curves panel. The SVG from the server is inlined; the CSP
  *  allows no script at all, so markup in it cannot run code. */
 export function plotHtml(svg: string, title: string, cspSource: string): string {
+  return webviewPage({
+    title,
+    csp: `default-src 'none'; img-src ${cspSource} data:; style-src 'unsafe-inline';`,
+    style: `
+  body { margin: 0; padding: 8px; background: var(--vscode-editor-background); color: var(--vscode-editor-foreground); }
+  .curves svg { width: 100%; height: auto; background: white; }
+  .error { color: var(--vscode-errorForeground); white-space: pre-wrap; font-family: var(--vscode-editor-font-family); }
+`,
+    body: `<div class="curves">${svg}</div>`,
+  });
+}
+
+/** A webview's whole HTML document: its title (escaped here), its
+ *  Content-Security-Policy, its style sheet and its body (markup as is). */
+export function webviewPage(page: { title: string; csp: string; style: string; body: string }): string {
   return `<!DOCTYPE html>
 <html lang="en">
 <head>
 <meta charset="UTF-8">
-<meta http-equiv="Content-Security-Policy" content="default-src 'none'; img-src ${cspSource} data:; style-src 'unsafe-inline';">
-<title>${escapeHtml(title)}</title>
-<style>
-  body { margin: 0; padding: 8px; background: var(--vscode-editor-background); color: var(--vscode-editor-foreground); }
-  .curves svg { width: 100%; height: auto; background: white; }
-  .error { color: var(--vscode-errorForeground); white-space: pre-wrap; font-family: var(--vscode-editor-font-family); }
-</style>
+<meta http-equiv="Content-Security-Policy" content="${page.csp}">
+<title>${escapeHtml(page.title)}</title>
+<style>${page.style}</style>
 </head>
 <body>
-<div class="curves">${svg}</div>
+${page.body}
 </body>
 </html>`;
 }

@@ -11,7 +11,7 @@
 // This module takes the `vscode` API as an argument (it imports only its
 // types), so it is unit-tested under node with a stand-in.
 import type * as vscode from "vscode";
-import { debounce, escapeHtml } from "./plot";
+import { debounce, escapeHtml, webviewPage } from "./plot";
 
 /** The server's command and notification. */
 export const PREVIEW_COMMAND = "mimic.preview";
@@ -44,18 +44,12 @@ export function originOf(url: string): string {
  *  allows nothing but that frame. */
 export function previewHtml(url: string, title: string): string {
   const origin = originOf(url);
-  return `<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="UTF-8">
-<meta http-equiv="Content-Security-Policy" content="default-src 'none'; frame-src ${origin}; style-src 'unsafe-inline';">
-<title>${escapeHtml(title)}</title>
-<style>html, body, iframe { margin: 0; padding: 0; border: 0; width: 100%; height: 100%; overflow: hidden; background: #0f1218; }</style>
-</head>
-<body>
-<iframe src="${escapeHtml(url)}" title="${escapeHtml(title)}"></iframe>
-</body>
-</html>`;
+  return webviewPage({
+    title,
+    csp: `default-src 'none'; frame-src ${origin}; style-src 'unsafe-inline';`,
+    style: "html, body, iframe { margin: 0; padding: 0; border: 0; width: 100%; height: 100%; overflow: hidden; background: #0f1218; }",
+    body: `<iframe src="${escapeHtml(url)}" title="${escapeHtml(title)}"></iframe>`,
+  });
 }
 
 /** The notification's parameters (LSP positions; VS Code's are UTF-16). */
