@@ -2,7 +2,7 @@
 // blended track, and on demand each action's own curve labelled by its
 // source line. The y-range of a lane is the profile's.
 
-import { fitCanvas, firstAtOrAfter, seconds, tickStep, value } from "./util.js";
+import { fitCanvas, firstAtOrAfter, nextFrame, seconds, tickStep, value } from "./util.js";
 import { PAD } from "./timeline.js";
 
 const AXIS = 20;
@@ -11,6 +11,7 @@ const MIN_LANE = 64;
 export class Curves {
   constructor(host, view, hooks) {
     this.host = host; this.view = view; this.hooks = hooks;
+    this.scheduled = nextFrame();
     this.canvas = host.querySelector("canvas");
     this.spacer = host.querySelector(".spacer");
     this.page = null; this.colours = new Map();
@@ -73,12 +74,7 @@ export class Curves {
 
   /** Draws in the next frame; many calls in one frame draw once. */
   draw() {
-    if (this.pending) return;
-    this.pending = true;
-    requestAnimationFrame(() => {
-      this.pending = false;
-      this.drawNow();
-    });
+    this.scheduled(() => this.drawNow());
   }
 
   drawNow() {

@@ -2,7 +2,7 @@
 // from its start to its end; sequences left to right in shared lanes,
 // parallels stacked; each group has a header lane above its children.
 
-import { colour, fitCanvas, seconds, tickStep } from "./util.js";
+import { colour, fitCanvas, nextFrame, seconds, tickStep } from "./util.js";
 
 export const LANE = 22;
 const MAX_LANE = 30;
@@ -44,6 +44,7 @@ export class View {
 export class Timeline {
   constructor(host, view, hooks) {
     this.host = host; this.view = view; this.hooks = hooks;
+    this.scheduled = nextFrame();
     this.canvas = host.querySelector("canvas");
     this.spacer = host.querySelector(".spacer");
     this.page = null; this.colours = new Map(); this.lane = LANE;
@@ -181,12 +182,7 @@ export class Timeline {
 
   /** Draws in the next frame; many calls in one frame draw once. */
   draw() {
-    if (this.pending) return;
-    this.pending = true;
-    requestAnimationFrame(() => {
-      this.pending = false;
-      this.drawNow();
-    });
+    this.scheduled(() => this.drawNow());
   }
 
   drawNow() {

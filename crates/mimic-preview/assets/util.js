@@ -64,6 +64,23 @@ export async function getJSON(path) {
   return response.json();
 }
 
+/** A scheduler that runs the function it was last given in the next
+ *  animation frame: many calls in one frame run once. */
+export function nextFrame() {
+  let pending = null;
+  return (run) => {
+    const first = pending === null;
+    pending = run;
+    if (first) {
+      requestAnimationFrame(() => {
+        const due = pending;
+        pending = null;
+        due();
+      });
+    }
+  };
+}
+
 /** A canvas sized to its box at the device's pixel ratio; returns its context. */
 export function fitCanvas(canvas, width, height) {
   const ratio = window.devicePixelRatio || 1;
