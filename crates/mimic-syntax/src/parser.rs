@@ -278,13 +278,14 @@ impl<'t> Parser<'t> {
     // ----- tree building -----
 
     fn emit_raw_until(&mut self, end: usize) {
-        while self.raw < end {
-            let kind = self.lexed.kinds[self.raw];
-            if !self.builder.try_fixed_token(kind) {
-                self.builder.token(kind, token_text(self.lexed, self.raw));
-            }
-            self.raw += 1;
+        let lexed = self.lexed;
+        let mut i = self.raw;
+        while i < end {
+            let (start, stop) = (lexed.starts[i] as usize, lexed.starts[i + 1] as usize);
+            self.builder.token(lexed.kinds[i], lexed.text, start, stop);
+            i += 1;
         }
+        self.raw = i;
     }
 
     /// Adds the trivia before the current significant token to the open node.

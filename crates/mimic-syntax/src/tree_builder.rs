@@ -69,12 +69,25 @@ fn words(text: &[u8]) -> [u64; INTERN_WORDS] {
     words
 }
 
-fn token_hash(kind: SyntaxKind, len: usize, words: &[u64; INTERN_WORDS]) -> u64 {
-    let mut h = (kind as u64) << 8 | len as u64;
-    for &w in words {
-        h = (h.rotate_left(5) ^ w).wrapping_mul(MUL);
+/// A mask of the low `len` bytes of a word (`len` at most 8).
+fn low_bytes(len: usize) -> u64 {
+    match len {
+        0 => 0,
+        1..=7 => (1 << (8 * len)) - 1,
+        _ => u64::MAX,
     }
-    h
+}
+
+fn token_hash(kind: SyntaxKind, len: usize, words: &[u64; INTERN_WORDS]) -> u64 {
+    let h = (kind as u64) << 8 | len as u64;
+    // Most tokens fit in the first word: mix the others in only if used.
+    let h = (h.rotate_left(5) ^ words[0]).wrapping_mul(MUL);
+    if len <= 8 {
+        return h;
+    }
+    words[1..]
+        .iter()
+        .fold(h, |h, &w| (h.rotate_left(5) ^ w).wrapping_mul(MUL))
 }
 
 /// The address of a token: equal addresses mean the same interned token.
@@ -94,68 +107,80 @@ impl TreeBuilder {
         TreeBuilder {
             children: Vec::with_capacity(64),
             parents: Vec::with_capacity(64),
-            fixed: vec![None; SyntaxKind::ERROR_TOKEN as usize + 1],
+            fixed: (0..=SyntaxKind::ERROR_TOKEN as u16)
+                .map(|raw| {
+                    let kind = SyntaxKind::from_raw(raw)?;
+                    Some(GreenToken::new(kind.into(), kind.fixed_text()?))
+                })
+                .collect(),
             tokens: (0..slots).map(|_| None).collect(),
             nodes: (0..slots).map(|_| None).collect(),
             cache_bits,
         }
     }
 
-    /// The shared token of a keyword or punctuation kind.
-    #[inline]
-    fn fixed_token(&mut self, kind: SyntaxKind) -> Option<GreenToken> {
-        if !(kind.is_keyword() || kind.is_punct()) {
-            return None;
-        }
-        let slot = &mut self.fixed[kind as usize];
-        Some(match slot {
-            Some(token) => token.clone(),
-            None => {
-                let text = kind.fixed_text().unwrap_or_default();
-                slot.insert(GreenToken::new(kind.into(), text)).clone()
-            }
-        })
-    }
-
     /// Adds a keyword or punctuation token, or returns false for other kinds.
     #[inline]
     pub(crate) fn try_fixed_token(&mut self, kind: SyntaxKind) -> bool {
-        match self.fixed_token(kind) {
-            Some(token) => {
-                self.children.push(NodeOrToken::Token(token));
+        match self.fixed.get(kind as usize) {
+            Some(Some(token)) => {
+                self.children.push(NodeOrToken::Token(token.clone()));
                 true
             }
-            None => false,
+            _ => false,
         }
     }
 
-    /// Adds a token to the open node.
-    pub(crate) fn token(&mut self, kind: SyntaxKind, text: &str) {
-        let token = if let Some(fixed) = self.fixed_token(kind) {
-            fixed
-        } else if text.len() <= INTERN_MAX {
-            let len = text.len();
-            let words = words(text.as_bytes());
-            let slot = &mut self.tokens[slot_of(token_hash(kind, len, &words), self.cache_bits)];
-            match slot {
-                Some(hit) if hit.kind == kind && hit.len == len && hit.words == words => {
-                    hit.token.clone()
-                }
-                _ => {
-                    let token = GreenToken::new(kind.into(), text);
-                    *slot = Some(TokenSlot {
-                        kind,
-                        len,
-                        words,
-                        token: token.clone(),
-                    });
-                    token
-                }
+    /// Adds the token `source[start..end]` of `kind` to the open node.
+    #[inline]
+    pub(crate) fn token(&mut self, kind: SyntaxKind, source: &str, start: usize, end: usize) {
+        if self.try_fixed_token(kind) {
+            return;
+        }
+        let len = end - start;
+        // Short tokens (most whitespace, names, numbers) are read as one
+        // word straight from the text when 8 bytes are left there.
+        let short = match source.as_bytes().get(start..).and_then(<[u8]>::first_chunk) {
+            Some(chunk) if len <= 8 => Some(u64::from_le_bytes(*chunk) & low_bytes(len)),
+            _ => None,
+        };
+        let token = match short {
+            Some(word) => self.interned(kind, [word, 0, 0], len, || &source[start..end]),
+            None if len <= INTERN_MAX => {
+                let text = &source[start..end];
+                self.interned(kind, words(text.as_bytes()), len, || text)
             }
-        } else {
-            GreenToken::new(kind.into(), text)
+            None => GreenToken::new(kind.into(), &source[start..end]),
         };
         self.children.push(NodeOrToken::Token(token));
+    }
+
+    /// The interned token of `kind` whose text of `len` bytes is `words`
+    /// (zero-padded), made from `text` if the cache does not hold it.
+    #[inline]
+    fn interned<'s>(
+        &mut self,
+        kind: SyntaxKind,
+        words: [u64; INTERN_WORDS],
+        len: usize,
+        text: impl FnOnce() -> &'s str,
+    ) -> GreenToken {
+        let slot = &mut self.tokens[slot_of(token_hash(kind, len, &words), self.cache_bits)];
+        match slot {
+            Some(hit) if hit.kind == kind && hit.len == len && hit.words == words => {
+                hit.token.clone()
+            }
+            _ => {
+                let token = GreenToken::new(kind.into(), text());
+                *slot = Some(TokenSlot {
+                    kind,
+                    len,
+                    words,
+                    token: token.clone(),
+                });
+                token
+            }
+        }
     }
 
     /// Opens a node.
