@@ -6,7 +6,8 @@
 //! are parsed alternately `MIMIC_VS_TAPLO_ROUNDS` times (default 20) and the
 //! fastest parse of each gives the printed figures and the ratio.
 //! `MIMIC_VS_TAPLO_ONCE=mimic` (or `taplo`) parses once instead, for
-//! `valgrind --tool=callgrind --toggle-collect='*run_once*'`.
+//! `valgrind --tool=callgrind --toggle-collect='*run_once*'` (the count
+//! leaves out dropping the tree, as the timings do).
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput};
 use mimic_parse_bench::{Measured, best_of_alternating, mimic_program, mimic_tokens, ratio};
@@ -35,19 +36,27 @@ fn inputs() -> Inputs {
     Inputs { mimic, toml }
 }
 
+/// One MIMIC parse (the function callgrind's `--toggle-collect` counts;
+/// the tree is dropped after it returns).
 #[inline(never)]
-fn run_once(inputs: &Inputs, which: &str) {
-    match which {
-        "mimic" => drop(black_box(mimic_syntax::parse(black_box(&inputs.mimic)))),
-        "taplo" => drop(black_box(taplo::parser::parse(black_box(&inputs.toml)))),
-        other => panic!("MIMIC_VS_TAPLO_ONCE is `mimic` or `taplo`, not `{other}`"),
-    }
+fn run_once_mimic(text: &str) -> mimic_syntax::Parse {
+    mimic_syntax::parse(black_box(text))
+}
+
+/// One taplo parse, like [`run_once_mimic`].
+#[inline(never)]
+fn run_once_taplo(text: &str) -> taplo::parser::Parse {
+    taplo::parser::parse(black_box(text))
 }
 
 fn main() {
     let inputs = inputs();
     if let Ok(which) = std::env::var("MIMIC_VS_TAPLO_ONCE") {
-        run_once(&inputs, &which);
+        match which.as_str() {
+            "mimic" => drop(black_box(run_once_mimic(&inputs.mimic))),
+            "taplo" => drop(black_box(run_once_taplo(&inputs.toml))),
+            other => panic!("MIMIC_VS_TAPLO_ONCE is `mimic` or `taplo`, not `{other}`"),
+        }
         return;
     }
     let mimic = mimic_syntax::parse(&inputs.mimic);

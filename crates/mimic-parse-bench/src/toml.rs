@@ -69,7 +69,7 @@ ratio = 2.0
 
 "#,
         tenant = n % 97,
-        enabled = n % 3 != 0,
+        enabled = !n.is_multiple_of(3),
         replicas = n % 5 + 1,
         port = 8000 + n % 1000,
         weight = n % 10,
