@@ -1,9 +1,12 @@
 //! A green tree builder tuned for MIMIC: like rowan's `GreenNodeBuilder`,
 //! but tokens of fixed text (keywords, punctuation) are built once per
-//! parse, other short tokens are interned through a small direct-mapped
-//! cache keyed by their zero-padded text words, and small nodes made
+//! process and shared, other short tokens are interned through a small
+//! direct-mapped cache keyed by their zero-padded text words (the first
+//! word read straight from the source), and small nodes made
 //! of tokens only are deduplicated the same way by the identity of their
 //! tokens. A cache miss only costs an allocation, never correctness.
+
+use std::sync::OnceLock;
 
 use rowan::{GreenNode, GreenToken, GreenTokenData, NodeOrToken};
 
@@ -44,7 +47,7 @@ struct NodeSlot {
 pub(crate) struct TreeBuilder {
     children: Vec<Element>,
     parents: Vec<(SyntaxKind, usize)>,
-    fixed: Vec<Option<GreenToken>>,
+    fixed: &'static [Option<GreenToken>],
     tokens: Vec<Option<TokenSlot>>,
     nodes: Vec<Option<NodeSlot>>,
     cache_bits: u32,
@@ -90,6 +93,20 @@ fn token_hash(kind: SyntaxKind, len: usize, words: &[u64; INTERN_WORDS]) -> u64 
         .fold(h, |h, &w| (h.rotate_left(5) ^ w).wrapping_mul(MUL))
 }
 
+/// The tokens of the keywords and punctuation, indexed by kind: built once
+/// and shared by every tree, so a parse, however small, does not build them.
+fn fixed_tokens() -> &'static [Option<GreenToken>] {
+    static FIXED: OnceLock<Vec<Option<GreenToken>>> = OnceLock::new();
+    FIXED.get_or_init(|| {
+        (0..=SyntaxKind::ERROR_TOKEN as u16)
+            .map(|raw| {
+                let kind = SyntaxKind::from_raw(raw)?;
+                Some(GreenToken::new(kind.into(), kind.fixed_text()?))
+            })
+            .collect()
+    })
+}
+
 /// The address of a token: equal addresses mean the same interned token.
 fn token_id(token: &GreenToken) -> usize {
     let data: &GreenTokenData = token;
@@ -107,12 +124,7 @@ impl TreeBuilder {
         TreeBuilder {
             children: Vec::with_capacity(64),
             parents: Vec::with_capacity(64),
-            fixed: (0..=SyntaxKind::ERROR_TOKEN as u16)
-                .map(|raw| {
-                    let kind = SyntaxKind::from_raw(raw)?;
-                    Some(GreenToken::new(kind.into(), kind.fixed_text()?))
-                })
-                .collect(),
+            fixed: fixed_tokens(),
             tokens: (0..slots).map(|_| None).collect(),
             nodes: (0..slots).map(|_| None).collect(),
             cache_bits,
