@@ -251,13 +251,16 @@ pub(crate) fn tokenize(text: &str) -> Lexed<'_> {
         u32::try_from(text.len()).is_ok(),
         "MIMIC sources are limited to 4 GiB"
     );
-    let estimate = text.len() / 3 + 2;
+    // Programs have 2.5 to 3.5 bytes per token, about half of them
+    // significant: reserving for 2 and 3 bytes avoids growing (copying) the
+    // arrays, and the pages reserved but not written cost nothing.
+    let estimate = text.len() / 2 + 2;
     let mut out = Lexed {
         text,
         kinds: Vec::with_capacity(estimate),
-        starts: Vec::with_capacity(estimate),
-        sig: Vec::with_capacity(estimate / 2),
-        sig_kinds: Vec::with_capacity(estimate / 2),
+        starts: Vec::with_capacity(estimate + 1),
+        sig: Vec::with_capacity(text.len() / 3 + 2),
+        sig_kinds: Vec::with_capacity(text.len() / 3 + 2),
         errors: Vec::new(),
     };
     let mut lexer = Tok::lexer(text);
