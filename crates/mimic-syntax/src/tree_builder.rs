@@ -1,12 +1,10 @@
 //! A green tree builder tuned for MIMIC: like rowan's `GreenNodeBuilder`,
 //! but tokens of fixed text (keywords, punctuation) are built once per
-//! process and shared, other short tokens are interned through a small
+//! thread and shared, other short tokens are interned through a small
 //! direct-mapped cache keyed by their zero-padded text words (the first
 //! word read straight from the source), and small nodes made
 //! of tokens only are deduplicated the same way by the identity of their
 //! tokens. A cache miss only costs an allocation, never correctness.
-
-use std::sync::OnceLock;
 
 use rowan::{GreenNode, GreenToken, GreenTokenData, NodeOrToken};
 
@@ -47,7 +45,7 @@ struct NodeSlot {
 pub(crate) struct TreeBuilder {
     children: Vec<Element>,
     parents: Vec<(SyntaxKind, usize)>,
-    fixed: &'static [Option<GreenToken>],
+    fixed: Vec<Option<GreenToken>>,
     tokens: Vec<Option<TokenSlot>>,
     nodes: Vec<Option<NodeSlot>>,
     cache_bits: u32,
@@ -93,18 +91,16 @@ fn token_hash(kind: SyntaxKind, len: usize, words: &[u64; INTERN_WORDS]) -> u64 
         .fold(h, |h, &w| (h.rotate_left(5) ^ w).wrapping_mul(MUL))
 }
 
-/// The tokens of the keywords and punctuation, indexed by kind: built once
-/// and shared by every tree, so a parse, however small, does not build them.
-fn fixed_tokens() -> &'static [Option<GreenToken>] {
-    static FIXED: OnceLock<Vec<Option<GreenToken>>> = OnceLock::new();
-    FIXED.get_or_init(|| {
-        (0..=SyntaxKind::ERROR_TOKEN as u16)
-            .map(|raw| {
-                let kind = SyntaxKind::from_raw(raw)?;
-                Some(GreenToken::new(kind.into(), kind.fixed_text()?))
-            })
-            .collect()
-    })
+thread_local! {
+    /// The tokens of the keywords and punctuation, indexed by kind: built
+    /// once per thread, so a parse, however small, does not build them, and
+    /// parses on other threads do not share their reference counts.
+    static FIXED: Vec<Option<GreenToken>> = (0..=SyntaxKind::ERROR_TOKEN as u16)
+        .map(|raw| {
+            let kind = SyntaxKind::from_raw(raw)?;
+            Some(GreenToken::new(kind.into(), kind.fixed_text()?))
+        })
+        .collect();
 }
 
 /// The address of a token: equal addresses mean the same interned token.
@@ -124,7 +120,7 @@ impl TreeBuilder {
         TreeBuilder {
             children: Vec::with_capacity(64),
             parents: Vec::with_capacity(64),
-            fixed: fixed_tokens(),
+            fixed: FIXED.with(Vec::clone),
             tokens: (0..slots).map(|_| None).collect(),
             nodes: (0..slots).map(|_| None).collect(),
             cache_bits,
@@ -279,5 +275,27 @@ impl TreeBuilder {
         }
         // Unbalanced use (never by this crate's parser): wrap what is there.
         GreenNode::new(SyntaxKind::SOURCE_FILE.into(), self.children.drain(..))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The address of the first token (`main`) of a parse of `text`.
+    fn main_token(parse: &crate::Parse) -> usize {
+        let token = parse.syntax_node().first_token().expect("a token");
+        assert_eq!(token.kind(), crate::SyntaxKind::MAIN_KW);
+        token.green() as *const rowan::GreenTokenData as usize
+    }
+
+    #[test]
+    fn keyword_tokens_are_shared_by_the_parses_of_a_thread_only() {
+        let text = "main { jaw <in=1>; }";
+        let (a, b) = (crate::parse(text), crate::parse(text));
+        assert_eq!(main_token(&a), main_token(&b));
+        let other = std::thread::spawn(move || crate::parse(text))
+            .join()
+            .expect("the other thread parses");
+        assert_ne!(main_token(&a), main_token(&other));
+        assert_eq!(other, a);
     }
 }
