@@ -1,7 +1,8 @@
 //! A green tree builder tuned for MIMIC: like rowan's `GreenNodeBuilder`,
 //! but tokens of fixed text (keywords, punctuation) are built once per
-//! parse, other short tokens are interned through a small direct-mapped
-//! cache keyed by their zero-padded text words, and small nodes made
+//! thread and shared, other short tokens are interned through a small
+//! direct-mapped cache keyed by their zero-padded text words (the first
+//! word read straight from the source), and small nodes made
 //! of tokens only are deduplicated the same way by the identity of their
 //! tokens. A cache miss only costs an allocation, never correctness.
 
@@ -69,12 +70,37 @@ fn words(text: &[u8]) -> [u64; INTERN_WORDS] {
     words
 }
 
-fn token_hash(kind: SyntaxKind, len: usize, words: &[u64; INTERN_WORDS]) -> u64 {
-    let mut h = (kind as u64) << 8 | len as u64;
-    for &w in words {
-        h = (h.rotate_left(5) ^ w).wrapping_mul(MUL);
+/// A mask of the low `len` bytes of a word (`len` at most 8).
+fn low_bytes(len: usize) -> u64 {
+    match len {
+        0 => 0,
+        1..=7 => (1 << (8 * len)) - 1,
+        _ => u64::MAX,
     }
-    h
+}
+
+fn token_hash(kind: SyntaxKind, len: usize, words: &[u64; INTERN_WORDS]) -> u64 {
+    let h = (kind as u64) << 8 | len as u64;
+    // Most tokens fit in the first word: mix the others in only if used.
+    let h = (h.rotate_left(5) ^ words[0]).wrapping_mul(MUL);
+    if len <= 8 {
+        return h;
+    }
+    words[1..]
+        .iter()
+        .fold(h, |h, &w| (h.rotate_left(5) ^ w).wrapping_mul(MUL))
+}
+
+thread_local! {
+    /// The tokens of the keywords and punctuation, indexed by kind: built
+    /// once per thread, so a parse, however small, does not build them, and
+    /// parses on other threads do not share their reference counts.
+    static FIXED: Vec<Option<GreenToken>> = (0..=SyntaxKind::ERROR_TOKEN as u16)
+        .map(|raw| {
+            let kind = SyntaxKind::from_raw(raw)?;
+            Some(GreenToken::new(kind.into(), kind.fixed_text()?))
+        })
+        .collect();
 }
 
 /// The address of a token: equal addresses mean the same interned token.
@@ -94,68 +120,75 @@ impl TreeBuilder {
         TreeBuilder {
             children: Vec::with_capacity(64),
             parents: Vec::with_capacity(64),
-            fixed: vec![None; SyntaxKind::ERROR_TOKEN as usize + 1],
+            fixed: FIXED.with(Vec::clone),
             tokens: (0..slots).map(|_| None).collect(),
             nodes: (0..slots).map(|_| None).collect(),
             cache_bits,
         }
     }
 
-    /// The shared token of a keyword or punctuation kind.
-    #[inline]
-    fn fixed_token(&mut self, kind: SyntaxKind) -> Option<GreenToken> {
-        if !(kind.is_keyword() || kind.is_punct()) {
-            return None;
-        }
-        let slot = &mut self.fixed[kind as usize];
-        Some(match slot {
-            Some(token) => token.clone(),
-            None => {
-                let text = kind.fixed_text().unwrap_or_default();
-                slot.insert(GreenToken::new(kind.into(), text)).clone()
-            }
-        })
-    }
-
     /// Adds a keyword or punctuation token, or returns false for other kinds.
     #[inline]
     pub(crate) fn try_fixed_token(&mut self, kind: SyntaxKind) -> bool {
-        match self.fixed_token(kind) {
-            Some(token) => {
-                self.children.push(NodeOrToken::Token(token));
+        match self.fixed.get(kind as usize) {
+            Some(Some(token)) => {
+                self.children.push(NodeOrToken::Token(token.clone()));
                 true
             }
-            None => false,
+            _ => false,
         }
     }
 
-    /// Adds a token to the open node.
-    pub(crate) fn token(&mut self, kind: SyntaxKind, text: &str) {
-        let token = if let Some(fixed) = self.fixed_token(kind) {
-            fixed
-        } else if text.len() <= INTERN_MAX {
-            let len = text.len();
-            let words = words(text.as_bytes());
-            let slot = &mut self.tokens[slot_of(token_hash(kind, len, &words), self.cache_bits)];
-            match slot {
-                Some(hit) if hit.kind == kind && hit.len == len && hit.words == words => {
-                    hit.token.clone()
-                }
-                _ => {
-                    let token = GreenToken::new(kind.into(), text);
-                    *slot = Some(TokenSlot {
-                        kind,
-                        len,
-                        words,
-                        token: token.clone(),
-                    });
-                    token
-                }
+    /// Adds the token `source[start..end]` of `kind` to the open node.
+    #[inline]
+    pub(crate) fn token(&mut self, kind: SyntaxKind, source: &str, start: usize, end: usize) {
+        if self.try_fixed_token(kind) {
+            return;
+        }
+        let len = end - start;
+        // Short tokens (most whitespace, names, numbers) are read as one
+        // word straight from the text when 8 bytes are left there.
+        let short = match source.as_bytes().get(start..).and_then(<[u8]>::first_chunk) {
+            Some(chunk) if len <= 8 => Some(u64::from_le_bytes(*chunk) & low_bytes(len)),
+            _ => None,
+        };
+        let token = match short {
+            Some(word) => self.interned(kind, [word, 0, 0], len, || &source[start..end]),
+            None if len <= INTERN_MAX => {
+                let text = &source[start..end];
+                self.interned(kind, words(text.as_bytes()), len, || text)
             }
-        } else {
-            GreenToken::new(kind.into(), text)
+            None => GreenToken::new(kind.into(), &source[start..end]),
         };
         self.children.push(NodeOrToken::Token(token));
+    }
+
+    /// The interned token of `kind` whose text of `len` bytes is `words`
+    /// (zero-padded), made from `text` if the cache does not hold it.
+    #[inline]
+    fn interned<'s>(
+        &mut self,
+        kind: SyntaxKind,
+        words: [u64; INTERN_WORDS],
+        len: usize,
+        text: impl FnOnce() -> &'s str,
+    ) -> GreenToken {
+        let slot = &mut self.tokens[slot_of(token_hash(kind, len, &words), self.cache_bits)];
+        match slot {
+            Some(hit) if hit.kind == kind && hit.len == len && hit.words == words => {
+                hit.token.clone()
+            }
+            _ => {
+                let token = GreenToken::new(kind.into(), text());
+                *slot = Some(TokenSlot {
+                    kind,
+                    len,
+                    words,
+                    token: token.clone(),
+                });
+                token
+            }
+        }
     }
 
     /// Opens a node.
@@ -242,5 +275,27 @@ impl TreeBuilder {
         }
         // Unbalanced use (never by this crate's parser): wrap what is there.
         GreenNode::new(SyntaxKind::SOURCE_FILE.into(), self.children.drain(..))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The address of the first token (`main`) of a parse of `text`.
+    fn main_token(parse: &crate::Parse) -> usize {
+        let token = parse.syntax_node().first_token().expect("a token");
+        assert_eq!(token.kind(), crate::SyntaxKind::MAIN_KW);
+        token.green() as *const rowan::GreenTokenData as usize
+    }
+
+    #[test]
+    fn keyword_tokens_are_shared_by_the_parses_of_a_thread_only() {
+        let text = "main { jaw <in=1>; }";
+        let (a, b) = (crate::parse(text), crate::parse(text));
+        assert_eq!(main_token(&a), main_token(&b));
+        let other = std::thread::spawn(move || crate::parse(text))
+            .join()
+            .expect("the other thread parses");
+        assert_ne!(main_token(&a), main_token(&other));
+        assert_eq!(other, a);
     }
 }
