@@ -13,7 +13,7 @@
 //! hints. A group written as a macro's body is described by the macro's
 //! lens rather than by a lens of its own.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use mimic_analysis::item::ItemKind;
 use mimic_analysis::{EntryKind, SourceRef};
@@ -50,8 +50,17 @@ pub(crate) fn code_lenses(db: &dyn salsa::Database, file: SourceFile) -> Vec<Cod
     let index = crate::index::timeline_index(db, file);
     let mut lenses = Vec::new();
     let mut bodies = HashSet::new();
+    // Counted and looked up once, not once per definition.
+    let mut use_counts = HashMap::new();
+    for u in &analysis.uses.uses {
+        *use_counts.entry(u.def).or_insert(0usize) += 1;
+    }
+    let mut text_of = HashMap::new();
+    for text in index.texts() {
+        text_of.entry(text.source).or_insert(text);
+    }
     for (def, d) in analysis.definitions.list.iter() {
-        let uses = analysis.uses.uses.iter().filter(|u| u.def == def).count();
+        let uses = use_counts.get(&def).copied().unwrap_or(0);
         let uses = match uses {
             0 => "no uses".to_string(),
             1 => "1 use".to_string(),
@@ -63,7 +72,7 @@ pub(crate) fn code_lenses(db: &dyn salsa::Database, file: SourceFile) -> Vec<Cod
         };
         if let Some(body) = analysis.macro_body(def) {
             bodies.insert(body);
-            if let Some(text) = index.texts().iter().find(|t| t.source == body) {
+            if let Some(text) = text_of.get(&body) {
                 title.push_str(&format!(" · {}", group_title(program, text)));
             }
         }
