@@ -68,28 +68,25 @@ pub(crate) struct Rules<'a> {
 }
 
 impl Rules<'_> {
-    /// The workspace folder holding `dir` (the innermost), else the first.
-    fn base(&self, dir: &Path) -> Option<&Path> {
-        self.folders
-            .iter()
+    /// The innermost workspace folder holding `dir`.
+    fn holding(&self, dir: &Path) -> Option<&Path> {
+        (self.folders.iter())
             .filter(|f| dir.starts_with(f))
             .max_by_key(|f| f.as_os_str().len())
-            .or(self.folders.first())
             .map(PathBuf::as_path)
     }
 
-    /// `path` against the workspace folder of `dir` when relative.
-    fn resolve(&self, dir: &Path, path: &Path) -> PathBuf {
-        match self.base(dir) {
+    /// A path of a setting (`root`, `allowRead`, the `profile` file) for a
+    /// file in `dir`: when relative, against the workspace folder holding
+    /// `dir`, else the first one.
+    pub(crate) fn resolve(&self, dir: &Path, path: &Path) -> PathBuf {
+        let base = self
+            .holding(dir)
+            .or(self.folders.first().map(PathBuf::as_path));
+        match base {
             Some(base) if path.is_relative() => crate::host::normalize(&base.join(path)),
             _ => crate::host::normalize(path),
         }
-    }
-
-    /// A path of a setting (the `profile` file), made absolute for a file
-    /// in `dir`.
-    pub(crate) fn setting_path(&self, dir: &Path, path: &Path) -> PathBuf {
-        self.resolve(dir, path)
     }
 
     /// The `root` setting, made absolute for a file in `dir`.
@@ -111,13 +108,8 @@ impl Rules<'_> {
     /// workspace folder holding `dir`; `None` (no bound) for a file outside
     /// every workspace folder.
     fn ceiling(&self, dir: &Path) -> Option<PathBuf> {
-        self.root(dir).or_else(|| {
-            self.folders
-                .iter()
-                .filter(|f| dir.starts_with(f))
-                .max_by_key(|f| f.as_os_str().len())
-                .cloned()
-        })
+        self.root(dir)
+            .or_else(|| self.holding(dir).map(Path::to_path_buf))
     }
 
     /// The candidate project files of a file in `dir`, nearest first: in

@@ -253,12 +253,7 @@ impl AnalysisHost {
     /// for a file opened in the editor meanwhile, or overtaken by a newer
     /// read of the same file, is dropped.
     pub fn finish_disk_read(&mut self, read: &DiskRead, result: Result<String, ReadError>) {
-        if self.open.contains(&read.file)
-            || self.disk.get(&read.file).map(|d| d.1) != Some(read.generation)
-        {
-            return;
-        }
-        let Some(&file) = self.files.get(read.file.0 as usize) else {
+        let Some(file) = self.awaiting(read) else {
             return;
         };
         self.cancel_snapshots();

@@ -58,14 +58,22 @@ impl AnalysisHost {
         while !self.deferred && !self.reads.is_empty() {
             for read in std::mem::take(&mut self.reads) {
                 let result = read.read();
-                if self.disk.get(&read.file).map(|d| d.1) == Some(read.generation)
-                    && !self.open.contains(&read.file)
-                    && let Some(&file) = self.files.get(read.file.0 as usize)
-                {
+                if let Some(file) = self.awaiting(&read) {
                     self.store_read(file, result);
                 }
             }
         }
+    }
+
+    /// The file whose result `read` is, while that result is still wanted:
+    /// not for a file opened in the editor meanwhile, nor overtaken by a
+    /// newer read of the same file.
+    pub(super) fn awaiting(&self, read: &DiskRead) -> Option<SourceFile> {
+        let current = self.disk.get(&read.file).map(|d| d.1) == Some(read.generation);
+        if !current || self.open.contains(&read.file) {
+            return None;
+        }
+        self.files.get(read.file.0 as usize).copied()
     }
 
     /// Records the result of a read; a project file that appeared or
@@ -126,7 +134,8 @@ impl AnalysisHost {
     }
 
     /// The rules of what may be read changed: every file's links are made
-    /// again.
+    /// again. (A project file on disk is relinked when the programs'
+    /// relinking reads it again under the new rules.)
     pub(super) fn rules_changed(&mut self) {
         self.epoch += 1;
         let relink: Vec<SourceFile> = (self.files.iter())
@@ -221,7 +230,7 @@ impl AnalysisHost {
             // A `profile` setting that names a file: relative to the
             // workspace folder, read under the program's rules.
             if let Some(written) = (overrides.profile.as_ref()).filter(|p| is_profile_path(p)) {
-                let full = rules.setting_path(&dir, Path::new(written));
+                let full = rules.resolve(&dir, Path::new(written));
                 links.profile = Some(ProfileLink {
                     written: written.clone(),
                     path: full.clone(),
