@@ -313,3 +313,37 @@ fn a_profile_given_by_path_is_read_under_the_rules() {
         "{codes:?}"
     );
 }
+
+#[test]
+fn a_grant_reaches_the_profile_file_a_project_file_names() {
+    let base = temp_dir("profile-grant");
+    let (project, shared) = (base.join("project"), base.join("shared"));
+    std::fs::create_dir_all(&project).unwrap();
+    std::fs::create_dir_all(&shared).unwrap();
+    std::fs::write(shared.join("studio.toml"), STUDIO).unwrap();
+    std::fs::write(
+        project.join("mimic.toml"),
+        "profile = \"../shared/studio.toml\"\n",
+    )
+    .unwrap();
+    let program = project.join("p.mimic");
+    let mut host = AnalysisHost::new();
+    host.set_workspace_folders(std::slice::from_ref(&project));
+    host.set_file_text(&program, Arc::from("main { frown <in=1,value=1>; }\n"));
+    let toml = project.join("mimic.toml");
+    let codes = diagnostics(&host, &toml);
+    assert!(
+        codes.len() == 1 && codes[0].starts_with("E0405 "),
+        "{codes:?}"
+    );
+    host.set_settings(with_overrides(Overrides {
+        allow_read: vec![PathBuf::from("../shared")],
+        ..Overrides::default()
+    }));
+    assert_eq!(diagnostics(&host, &toml), Vec::<String>::new());
+    let codes = diagnostics(&host, &program);
+    assert!(
+        codes.len() == 1 && codes[0].starts_with("E0101 ") && codes[0].contains("frown"),
+        "{codes:?}"
+    );
+}
