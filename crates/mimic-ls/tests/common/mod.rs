@@ -421,3 +421,22 @@ pub fn position(text: &str, at: usize, utf16: bool) -> (u32, u32) {
     }
     (line, col)
 }
+
+/// xorshift64*: a deterministic, dependency-free random source for the
+/// generated edit sessions.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// The next 64 random bits.
+    pub fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+
+    /// A number below `n` (0 when `n` is 0).
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+}
