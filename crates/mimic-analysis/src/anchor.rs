@@ -36,6 +36,14 @@ pub struct TokenTable {
 impl TokenTable {
     /// The table of the tree `item` (its offsets count from its start).
     pub fn new(item: &GreenNodeData) -> TokenTable {
+        TokenTable::with_parts(item, &[])
+    }
+
+    /// The table of `main`'s skeleton `item` whose `PART` nodes stand, in
+    /// order, for parts of these lengths: the offsets are those of the
+    /// whole `main`.
+    pub fn with_parts(item: &GreenNodeData, part_lengths: &[u32]) -> TokenTable {
+        let mut parts = part_lengths.iter();
         let mut table = TokenTable::default();
         let mut offset = 0u32;
         // Children still to visit, innermost last (an explicit stack: no
@@ -47,6 +55,9 @@ impl TokenTable {
                 continue;
             };
             match child {
+                NodeOrToken::Node(node) if node.kind() == SyntaxKind::PART.into() => {
+                    offset += parts.next().copied().unwrap_or(0);
+                }
                 NodeOrToken::Node(node) => stack.push(node.children()),
                 NodeOrToken::Token(token) => {
                     let len = u32::from(token.text_len());

@@ -6,6 +6,7 @@
 
 use std::collections::BTreeSet;
 
+use crate::body::NodeKind;
 use crate::config::Config;
 use crate::diagnostic::{Code, Diagnostic, Fix, NodeDiagnostic};
 use crate::item::{ItemId, ItemKind, ItemTree, item_index};
@@ -42,9 +43,15 @@ pub fn layout_dependencies<'a>(
     (macro_summary, expression_size)
 }
 
+/// The summary of root `index` of part `part` of `main`, as `roots` gives
+/// each part's root summaries.
+pub fn part_summary(roots: &[&[Summary]], part: u32, index: u32) -> Option<Summary> {
+    roots.get(part as usize)?.get(index as usize).copied()
+}
+
 /// Lays out every item in an order where each macro comes after the
 /// macros it uses (so that a layout finds the summaries it needs), `main`
-/// last.
+/// last, after its parts.
 pub fn layout_items(
     items: &ItemTree,
     bodies: &[&ItemBody],
@@ -57,7 +64,13 @@ pub fn layout_items(
         .dependency_order
         .iter()
         .map(|&def| defs.list[def].item)
-        .chain(items.iter().map(|(id, _)| id));
+        .chain(
+            items
+                .iter()
+                .map(|(id, _)| id)
+                .filter(|&id| Some(id) != items.main()),
+        )
+        .chain(items.main());
     for item in order {
         let index = item_index(item);
         if layouts[index].is_some() {
@@ -68,11 +81,25 @@ pub fn layout_items(
             let levels = |id: ItemId| bodies[item_index(id)].levels().len();
             let (macro_summary, expression_size) =
                 layout_dependencies(defs, &recursive, &summary, &levels);
+            let roots: Vec<&[Summary]> = if Some(item) == items.main() {
+                items
+                    .parts()
+                    .iter()
+                    .map(|&p| {
+                        layouts[item_index(p)]
+                            .as_ref()
+                            .map_or(&[][..], |l| &l.roots)
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            };
             crate::layout::layout_item(
                 bodies[index],
                 &Dependencies {
                     macro_summary: &macro_summary,
                     expression_size: &expression_size,
+                    part_summary: &|part, index| part_summary(&roots, part, index),
                 },
             )
         };
@@ -85,6 +112,7 @@ pub fn layout_items(
 /// parameters: the program of the laid-out items.
 pub fn resolve_program(
     main: Option<ItemId>,
+    parts: &[ItemId],
     units: &[Unit<'_>],
     defs: &Definitions,
     config: &Config,
@@ -106,6 +134,7 @@ pub fn resolve_program(
     let mut timed = crate::timing::resolve(&ProgramParts {
         units,
         main,
+        parts,
         macro_item: &macro_item,
         levels: &levels,
     });
@@ -195,7 +224,7 @@ pub fn diagnostics(stages: &Stages<'_>) -> Vec<Diagnostic> {
         .values()
         .filter(|d| d.kind == ItemKind::Macro)
         .map(|d| d.item)
-        .chain(stages.items.main());
+        .chain(stages.items.main_items());
     for item in bodies {
         let lowered = stages.lowered[item_index(item)];
         out.extend(lowered.diagnostics.iter().map(|d| map.place(item, d)));
@@ -210,6 +239,11 @@ pub fn diagnostics(stages: &Stages<'_>) -> Vec<Diagnostic> {
     match &timed.limit {
         Some(limit) => out.push(map.place_node(limit)),
         None => {
+            // A part's layout is done before `main`'s, which reports on
+            // the part's actions after what lies inside them.
+            for &part in stages.items.parts() {
+                place_layout(stages, part, &mut out);
+            }
             if let Some(main) = stages.items.main() {
                 place_layout(stages, main, &mut out);
             }
@@ -234,14 +268,31 @@ pub fn diagnostics(stages: &Stages<'_>) -> Vec<Diagnostic> {
     out
 }
 
-/// The layout errors of `item`, placed.
+/// The layout errors of `item`, placed (those on a stand-in of `main`'s
+/// group at the action in its part).
 fn place_layout(stages: &Stages<'_>, item: ItemId, out: &mut Vec<Diagnostic>) {
     let layout = stages.layouts[item_index(item)];
-    out.extend(layout.diagnostics.iter().map(|d| {
-        stages
-            .source_map
-            .place_node(&d.clone().map_at(|node| SourceRef { item, node }))
-    }));
+    let body = &stages.lowered[item_index(item)].body;
+    let real = |node: crate::lower::NodeId| match body.nodes[node].kind {
+        NodeKind::Part { part, index } => stages
+            .items
+            .parts()
+            .get(part as usize)
+            .and_then(|&p| {
+                let roots = &stages.lowered[item_index(p)].body.roots;
+                roots
+                    .get(index as usize)
+                    .map(|&node| SourceRef { item: p, node })
+            })
+            .unwrap_or(SourceRef { item, node }),
+        _ => SourceRef { item, node },
+    };
+    out.extend(
+        layout
+            .diagnostics
+            .iter()
+            .map(|d| stages.source_map.place_node(&d.clone().map_at(real))),
+    );
 }
 
 /// Unused definitions, then recursive macros.

@@ -47,6 +47,15 @@ pub enum NodeKind {
     Expression(Name),
     /// An action left out because of an error.
     Invalid,
+    /// In `main`'s body, an action directly in its group, lowered in one
+    /// of its parts: the `index`-th of the roots of part `part` (counted
+    /// in source order).
+    Part {
+        /// The part, by its place among `main`'s parts.
+        part: u32,
+        /// The action, by its place among the part's roots.
+        index: u32,
+    },
 }
 
 /// One lowered action or group.
@@ -74,6 +83,9 @@ pub struct ItemBody {
     pub nodes: Arena<Node>,
     /// The item's group: a macro's body or `main`'s group.
     pub root: Option<NodeId>,
+    /// A part's actions, in source order (they stand directly in
+    /// `main`'s group).
+    pub roots: Vec<NodeId>,
     /// The uses of definitions, in source order.
     pub uses: Vec<NodeId>,
     /// A `defxpr`'s file and levels.
@@ -93,6 +105,14 @@ impl ItemBody {
             NodeKind::Macro(name) | NodeKind::Expression(name) => Some(name),
             _ => None,
         }
+    }
+
+    /// The alignment of each of a part's roots, in order.
+    pub fn root_aligns(&self) -> Vec<crate::params::Align> {
+        self.roots
+            .iter()
+            .map(|&r| self.nodes[r].params.align)
+            .collect()
     }
 
     /// The levels of a `defxpr` (none for other items).

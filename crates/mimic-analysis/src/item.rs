@@ -7,13 +7,22 @@
 //! where the item stands in the file. [`ItemKey`] names an item across
 //! edits (its kind, its name and how many items of the same kind and name
 //! come before it); [`ItemId`] is its index in the file's [`ItemTree`].
+//!
+//! `main`'s actions are items too: runs of them, its *parts*
+//! ([`crate::parts`]), each named by the hash of its code. `main`'s own
+//! item keeps only its skeleton: its keyword, parameters and brackets,
+//! with an empty `PART` node where each part stands.
 
 use la_arena::Idx;
 use mimic_syntax::SyntaxKind::{self, *};
 use mimic_syntax::SyntaxNode;
 use rowan::{GreenNode, NodeOrToken};
 
+use crate::anchor::TokenTable;
 use crate::resolved::Name;
+
+/// How many items of each kind, name and code hash were seen so far.
+type Seen = std::collections::HashMap<(ItemKind, Option<Name>, u64), u32>;
 
 /// The index of an item in its file's [`ItemTree`], in source order.
 pub type ItemId = Idx<Item>;
@@ -27,6 +36,8 @@ pub enum ItemKind {
     Expression,
     /// `main [params] group`.
     Main,
+    /// A run of the actions directly in `main`'s group.
+    Part,
 }
 
 /// An item's identity across edits: inserting, removing or editing other
@@ -37,8 +48,10 @@ pub struct ItemKey {
     pub kind: ItemKind,
     /// The defined name (`None` for `main`).
     pub name: Option<Name>,
-    /// How many earlier items have the same kind and name.
+    /// How many earlier items have the same kind, name and code hash.
     pub nth: u32,
+    /// For a part, the hash of its code (0 for other items).
+    pub code: u64,
 }
 
 /// One item: its tree and where it stands.
@@ -46,10 +59,13 @@ pub struct ItemKey {
 pub struct Item {
     /// Its identity.
     pub key: ItemKey,
-    /// Its syntax tree (position-independent).
+    /// Its syntax tree (position-independent); `main`'s skeleton when it
+    /// has parts.
     pub green: GreenNode,
     /// The byte offset of its first character in the file.
     pub offset: u32,
+    /// Its length in bytes (`main`'s with its parts).
+    pub len: u32,
 }
 
 impl Item {
@@ -65,7 +81,7 @@ impl Item {
 
     /// The item's byte range in the file.
     pub fn range(&self) -> (u32, u32) {
-        (self.offset, self.offset + u32::from(self.green.text_len()))
+        (self.offset, self.offset + self.len)
     }
 
     /// The item's tree, rooted at the item: its ranges count from the
@@ -75,13 +91,17 @@ impl Item {
     }
 }
 
-/// The items of a file in source order: the definitions that have a name
-/// and the first `main` (a nameless definition or a second `main` is a
-/// syntax error already and is not analysed).
+/// The items of a file: the definitions that have a name and the first
+/// `main`, in source order, then `main`'s parts in source order (a
+/// nameless definition or a second `main` is a syntax error already and
+/// is not analysed).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct ItemTree {
     items: Vec<Item>,
     main: Option<ItemId>,
+    /// The number of items before the parts.
+    top_level: usize,
+    parts: Vec<ItemId>,
     by_key: std::collections::HashMap<ItemKey, usize>,
 }
 
@@ -102,8 +122,8 @@ impl ItemTree {
     /// tree without building cursors.
     pub fn new(root: &SyntaxNode) -> ItemTree {
         let mut tree = ItemTree::default();
-        let mut seen: std::collections::HashMap<(ItemKind, Option<Name>), u32> =
-            std::collections::HashMap::new();
+        let mut seen = Seen::new();
+        let mut pieces = None;
         let mut offset = u32::from(root.text_range().start());
         for child in root.green().children() {
             let len = u32::from(child.text_len());
@@ -121,31 +141,101 @@ impl ItemTree {
                 if let Some(kind) = kind
                     && (kind == ItemKind::Main || name.is_some())
                 {
-                    let nth = seen.entry((kind, name.clone())).or_insert(0);
-                    let key = ItemKey {
-                        kind,
-                        name,
-                        nth: *nth,
-                    };
-                    *nth += 1;
-                    let id = item_id(tree.items.len());
-                    tree.by_key.insert(key.clone(), tree.items.len());
-                    tree.items.push(Item {
-                        key,
-                        green: node.to_owned(),
-                        offset,
-                    });
+                    let split = (kind == ItemKind::Main)
+                        .then(|| crate::parts::split_main(node))
+                        .flatten();
+                    let green = split
+                        .as_ref()
+                        .map_or_else(|| node.to_owned(), |s| s.skeleton.clone());
+                    let id = tree.push(&mut seen, kind, name, 0, green, offset, len);
                     if kind == ItemKind::Main {
                         tree.main = Some(id);
+                        pieces = split.map(|s| (offset, s.pieces));
                     }
                 }
             }
             offset += len;
         }
+        // The parts come after every other item, so that an edit of
+        // `main` does not renumber the definitions.
+        tree.top_level = tree.items.len();
+        for (main_offset, piece) in pieces
+            .into_iter()
+            .flat_map(|(o, p)| p.into_iter().map(move |p| (o, p)))
+        {
+            let len = u32::from(piece.green.text_len());
+            let part = tree.push(
+                &mut seen,
+                ItemKind::Part,
+                None,
+                piece.hash,
+                piece.green,
+                main_offset + piece.offset,
+                len,
+            );
+            tree.parts.push(part);
+        }
         tree
     }
 
-    /// Every item, in source order.
+    /// Adds an item, keyed by its kind, name and code hash.
+    #[allow(clippy::too_many_arguments)]
+    fn push(
+        &mut self,
+        seen: &mut Seen,
+        kind: ItemKind,
+        name: Option<Name>,
+        code: u64,
+        green: GreenNode,
+        offset: u32,
+        len: u32,
+    ) -> ItemId {
+        let nth = seen.entry((kind, name.clone(), code)).or_insert(0);
+        let key = ItemKey {
+            kind,
+            name,
+            nth: *nth,
+            code,
+        };
+        *nth += 1;
+        let id = item_id(self.items.len());
+        self.by_key.insert(key.clone(), self.items.len());
+        self.items.push(Item {
+            key,
+            green,
+            offset,
+            len,
+        });
+        id
+    }
+
+    /// `main`'s parts, in source order.
+    pub fn parts(&self) -> &[ItemId] {
+        &self.parts
+    }
+
+    /// `main`, then its parts: the items whose uses are `main`'s.
+    pub fn main_items(&self) -> Vec<ItemId> {
+        self.main.iter().chain(&self.parts).copied().collect()
+    }
+
+    /// The lengths of `main`'s parts, in source order.
+    pub fn part_lengths(&self) -> Vec<u32> {
+        self.parts.iter().map(|&p| self[p].len).collect()
+    }
+
+    /// The significant tokens of item `id` (`main`'s own, placed around
+    /// its parts).
+    pub fn tokens(&self, id: ItemId) -> TokenTable {
+        if Some(id) == self.main {
+            TokenTable::with_parts(&self[id].green, &self.part_lengths())
+        } else {
+            TokenTable::new(&self[id].green)
+        }
+    }
+
+    /// Every item: the definitions and `main` in source order, then
+    /// `main`'s parts in source order.
     pub fn iter(&self) -> impl Iterator<Item = (ItemId, &Item)> + '_ {
         self.items
             .iter()
@@ -168,7 +258,7 @@ impl ItemTree {
         self.main
     }
 
-    /// The keys of the items, in source order.
+    /// The keys of the items, in the order of [`ItemTree::iter`].
     pub fn keys(&self) -> Vec<ItemKey> {
         self.items.iter().map(|i| i.key.clone()).collect()
     }
@@ -178,13 +268,26 @@ impl ItemTree {
         self.by_key.get(key).map(|&index| item_id(index))
     }
 
-    /// The item whose text contains `offset` (its end included).
+    /// The innermost item whose text contains `offset` (its end
+    /// included): a part of `main` rather than `main`.
     pub fn at_offset(&self, offset: u32) -> Option<ItemId> {
-        let items = &self.items;
-        let after = items.partition_point(|item| item.offset <= offset);
-        let index = after.checked_sub(1)?;
-        let item = &items[index];
-        (offset <= item.range().1).then(|| item_id(index))
+        let containing = |items: &[Item]| {
+            let index = items
+                .partition_point(|item| item.offset <= offset)
+                .checked_sub(1)?;
+            (offset <= items[index].range().1).then_some(index)
+        };
+        let (top, parts) = self.items.split_at(self.top_level);
+        if let Some(index) = containing(parts) {
+            return Some(item_id(self.top_level + index));
+        }
+        containing(top).map(item_id)
+    }
+
+    /// The items that are not parts: the definitions and `main`, in
+    /// source order (their ids are `0..top_level_len()`).
+    pub fn top_level_len(&self) -> usize {
+        self.top_level
     }
 }
 
@@ -232,9 +335,15 @@ mod tests {
                 "Expression Some(\"a\") 0 (41, 57)",
                 "Macro Some(\"a\") 1 (58, 66)",
                 "Main None 0 (67, 78)",
+                "Part None 0 (73, 77)",
             ]
         );
         assert_eq!(tree.main(), Some(item_id(3)));
+        assert_eq!(tree.parts(), [item_id(4)]);
+        // Inside a part, the part; in `main` around its parts, `main`.
+        assert_eq!(tree.at_offset(75), Some(item_id(4)));
+        assert_eq!(tree.at_offset(78), Some(item_id(3)));
+        assert_eq!(tree.at_offset(68), Some(item_id(3)));
         assert_eq!(tree.at_offset(45), Some(item_id(1)));
         assert_eq!(tree.at_offset(35), None);
         assert_eq!(item_index(item_id(2)), 2);

@@ -76,6 +76,8 @@ pub struct Dependencies<'a> {
     pub macro_summary: &'a dyn Fn(&str) -> Option<Summary>,
     /// The number of parameters the expression named so sets.
     pub expression_size: &'a dyn Fn(&str) -> usize,
+    /// For `main`: the summary of root `index` of part `part`.
+    pub part_summary: &'a dyn Fn(u32, u32) -> Option<Summary>,
 }
 
 /// The layout of one item's body.
@@ -88,6 +90,8 @@ pub struct ItemLayout {
     pub diagnostics: Vec<NodeDiagnostic<NodeId>>,
     /// What users of the item see: its root's summary.
     pub summary: Option<Summary>,
+    /// A part's: the summary of each of its roots, in order.
+    pub roots: Vec<Summary>,
 }
 
 impl ItemLayout {
@@ -128,6 +132,12 @@ pub fn layout_item(body: &ItemBody, deps: &Dependencies<'_>) -> ItemLayout {
         let extent = layouter.extent(root, 0);
         layouter.out.summary = Some(Summary { extent, size });
     }
+    for &root in &body.roots {
+        // A part's roots stand directly in `main`'s group, one level in.
+        let size = layouter.size(root);
+        let extent = layouter.extent(root, 1);
+        layouter.out.roots.push(Summary { extent, size });
+    }
     layouter.out
 }
 
@@ -145,6 +155,12 @@ impl Layouter<'_> {
     /// The expansion of node `id` (memoised).
     fn size(&mut self, id: NodeId) -> Size {
         if let Some(&size) = self.out.sizes.get(id) {
+            return size;
+        }
+        if let NodeKind::Part { part, index } = self.body.nodes[id].kind {
+            // The stand-in is its action: no entry of its own.
+            let size = (self.deps.part_summary)(part, index).map_or_else(Size::default, |s| s.size);
+            self.out.sizes.insert(id, size);
             return size;
         }
         let mut size = Size {
@@ -219,6 +235,9 @@ impl Layouter<'_> {
                 }
                 NodeKind::Macro(name) => {
                     (self.deps.macro_summary)(name).map_or(Extent::Invalid, |s| s.extent)
+                }
+                NodeKind::Part { part, index } => {
+                    (self.deps.part_summary)(*part, *index).map_or(Extent::Invalid, |s| s.extent)
                 }
                 NodeKind::Group { .. } => match self.layout(id, depth) {
                     Some(duration) => Extent::Fixed(duration),

@@ -29,6 +29,7 @@ pub mod lower;
 pub mod names;
 pub mod overrides;
 pub mod params;
+pub mod parts;
 pub mod ratio;
 pub mod resolved;
 pub mod source_map;
@@ -121,27 +122,56 @@ pub fn analyze(
 ) -> Analysis {
     let items = ItemTree::new(&parse.syntax_node());
     let names = NameTable::new(&items);
-    let cx = lower::LowerContext {
-        config,
-        names: &names,
-        loader,
-    };
-    let mut places = Vec::with_capacity(items.len());
-    let mut lowered = Vec::with_capacity(items.len());
-    for (_, item) in items.iter() {
-        let tokens = TokenTable::new(&item.green);
-        let result = lower::lower_item(&item.syntax(), item.kind(), &tokens, &cx);
-        places.push(ItemPlace {
-            offset: item.offset,
-            tokens: Arc::new(tokens),
-            map: Arc::clone(&result.source_map),
-        });
-        lowered.push(result);
+    // `main` last: its lowering needs its parts' alignments.
+    let mut lowered: Vec<Option<LoweredItem>> = vec![None; items.len()];
+    let order = items
+        .iter()
+        .map(|(id, _)| id)
+        .filter(|&id| Some(id) != items.main())
+        .chain(items.main());
+    for id in order {
+        let part_aligns: Vec<Arc<Vec<params::Align>>> = if Some(id) == items.main() {
+            items
+                .parts()
+                .iter()
+                .map(|&p| {
+                    Arc::new(
+                        lowered[item::item_index(p)]
+                            .as_ref()
+                            .map(|l| l.body.root_aligns())
+                            .unwrap_or_default(),
+                    )
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let cx = lower::LowerContext {
+            config,
+            names: &names,
+            loader,
+            parts: &part_aligns,
+        };
+        // Anchors count significant tokens: lowering `main`'s skeleton
+        // needs no part lengths (the source map below places them).
+        let tokens = TokenTable::new(&items[id].green);
+        let result = lower::lower_item(&items[id].syntax(), items[id].kind(), &tokens, &cx);
+        lowered[item::item_index(id)] = Some(result);
     }
+    let lowered: Vec<LoweredItem> = lowered.into_iter().map(Option::unwrap_or_default).collect();
+    let places = items
+        .iter()
+        .zip(&lowered)
+        .map(|((id, item), result)| ItemPlace {
+            offset: item.offset,
+            tokens: Arc::new(items.tokens(id)),
+            map: Arc::clone(&result.source_map),
+        })
+        .collect();
     let source_map = SourceMap::new(places);
     let definitions = Definitions::new(&items);
     let bodies: Vec<&ItemBody> = lowered.iter().map(|l| &*l.body).collect();
-    let uses = names::collect_uses(items.main(), &definitions, &|item| {
+    let uses = names::collect_uses(&items.main_items(), &definitions, &|item| {
         bodies[item::item_index(item)]
     });
     let graph = UseGraph::new(&definitions, &uses);
@@ -151,7 +181,8 @@ pub fn analyze(
         .zip(&layouts)
         .map(|(body, layout)| timing::Unit { body, layout })
         .collect();
-    let timed = assemble::resolve_program(items.main(), &units, &definitions, config);
+    let timed =
+        assemble::resolve_program(items.main(), items.parts(), &units, &definitions, config);
     let lowered_refs: Vec<&LoweredItem> = lowered.iter().collect();
     let layout_refs: Vec<&layout::ItemLayout> = layouts.iter().collect();
     let diagnostics = assemble::diagnostics(&assemble::Stages {

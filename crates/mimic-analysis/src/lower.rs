@@ -17,8 +17,8 @@ use crate::diagnostic::{Code, Diagnostic, Fix, ParamFill};
 use crate::item::ItemKind;
 use crate::names::{NameTable, did_you_mean};
 use crate::params::{
-    Holder, ListClass, ListParts, ParamChecker, ParamName, Params, Position, classify, node_range,
-    read_list,
+    Align, Holder, ListClass, ListParts, ParamChecker, ParamName, Params, Position, classify,
+    node_range, read_list,
 };
 use crate::resolved::Name;
 use crate::xpr::ExpressionFile;
@@ -46,6 +46,9 @@ pub struct LowerContext<'a> {
     pub names: &'a NameTable,
     /// Reads the files of `defxpr`s.
     pub loader: &'a dyn ExpressionLoader,
+    /// For `main`: the alignment of each root of each of its parts, in
+    /// source order ([`ItemBody::root_aligns`]).
+    pub parts: &'a [Arc<Vec<Align>>],
 }
 
 /// Lowers the item whose tree (rooted at the item) is `item`; `tokens` is
@@ -94,7 +97,19 @@ pub fn lower_item(
                     .anchor_range((start, node_range(group.syntax()).1));
                 let root = lowerer.lower_group(&group, params, range);
                 lowerer.note_align(root, list.as_ref());
+                lowerer.stand_in_for_parts(root);
                 lowerer.out.body.root = Some(root);
+            }
+        }
+        ItemKind::Part => {
+            if let Some(group) = ast::Group::cast(item.clone()) {
+                let sequence = group.is_sequence();
+                let roots: Vec<NodeId> = group
+                    .actions()
+                    .map(|action| lowerer.lower_action(&action, sequence))
+                    .collect();
+                lowerer.check_elastic_in_sequence(sequence, &roots);
+                lowerer.out.body.roots = roots;
             }
         }
     }
@@ -193,7 +208,38 @@ impl Lowerer<'_> {
         };
         let id = self.push(kind, params, range);
         self.fill(slot, id);
-        for &child in &children {
+        self.check_elastic_in_sequence(sequence, &children);
+        self.out.body.nodes[id].kind = NodeKind::Group { sequence, children };
+        id
+    }
+
+    /// `main`'s group `root` (lowered from the skeleton, so without
+    /// actions) gets a stand-in for each root of each of its parts.
+    fn stand_in_for_parts(&mut self, root: NodeId) {
+        let mut stand_ins = Vec::new();
+        for (part, aligns) in self.cx.parts.iter().enumerate() {
+            for (index, &align) in aligns.iter().enumerate() {
+                stand_ins.push(self.out.body.nodes.alloc(Node {
+                    kind: NodeKind::Part {
+                        part: part as u32,
+                        index: index as u32,
+                    },
+                    params: Params {
+                        align,
+                        ..Params::default()
+                    },
+                }));
+            }
+        }
+        if let NodeKind::Group { children, .. } = &mut self.out.body.nodes[root].kind {
+            children.extend(stand_ins);
+        }
+    }
+
+    /// An oscillation without `duration` directly in a sequence is an
+    /// error, and left out of timing.
+    fn check_elastic_in_sequence(&mut self, sequence: bool, children: &[NodeId]) {
+        for &child in children {
             if sequence && self.out.body.is_elastic(child) {
                 self.out.body.nodes[child].params.invalid = true;
                 let at = self.range_of(child);
@@ -208,8 +254,6 @@ impl Lowerer<'_> {
                 );
             }
         }
-        self.out.body.nodes[id].kind = NodeKind::Group { sequence, children };
-        id
     }
 
     fn lower_action(&mut self, action: &ast::Action, in_sequence: bool) -> NodeId {
@@ -505,6 +549,7 @@ mod tests {
             config: &config,
             names: &names,
             loader: &NoFiles,
+            parts: &[],
         };
         items
             .iter()
@@ -522,10 +567,13 @@ mod tests {
             "def m {\n  // no value\n  jaw <in=1>;\n}\n\n\nmain {\n  m;\n  jaw <in=1,\n       valeu=2>;\n}",
         );
         assert_eq!(a, b);
+        // The macro, `main`'s skeleton, `main`'s one part.
+        assert_eq!(a.len(), 3);
         assert_eq!(a[0].diagnostics.len(), 1, "{:?}", a[0].diagnostics);
-        assert_eq!(a[1].diagnostics.len(), 1, "{:?}", a[1].diagnostics);
+        assert_eq!(a[2].diagnostics.len(), 1, "{:?}", a[2].diagnostics);
         let c = lowered("def m { jaw <in=1>; }\nmain { m; jaw <in=1, value=2>; }");
         assert_eq!(a[0], c[0]);
-        assert_ne!(a[1], c[1]);
+        assert_eq!(a[1], c[1]);
+        assert_ne!(a[2], c[2]);
     }
 }

@@ -139,10 +139,10 @@ pub struct Use {
 }
 
 /// Every use of a definition: the bodies of the definitions in source
-/// order, then `main`'s (the item `main`). `body` gives the body of an
-/// item.
+/// order, then `main`'s (`main_items`: the item `main`, then its parts).
+/// `body` gives the body of an item.
 pub fn collect_uses<'a>(
-    main: Option<ItemId>,
+    main_items: &[ItemId],
     defs: &Definitions,
     body: &dyn Fn(ItemId) -> &'a ItemBody,
 ) -> Vec<Use> {
@@ -151,7 +151,7 @@ pub fn collect_uses<'a>(
         .list
         .iter()
         .map(|(id, d)| (d.item, Some(id)))
-        .chain(main.map(|m| (m, None)));
+        .chain(main_items.iter().map(|&m| (m, None)));
     for (item, inside) in holders {
         let body = body(item);
         for &node in &body.uses {

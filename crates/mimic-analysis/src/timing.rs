@@ -32,6 +32,8 @@ pub struct ProgramParts<'a> {
     pub units: &'a [Unit<'a>],
     /// `main`'s item.
     pub main: ItemId,
+    /// `main`'s parts, in source order.
+    pub parts: &'a [ItemId],
     /// The item of the macro named so (the first definition of the name).
     pub macro_item: &'a dyn Fn(&str) -> Option<ItemId>,
     /// The levels of the expression named so.
@@ -156,6 +158,18 @@ impl<'a> Emitter<'a> {
         self.parts.units[item_index(item)]
     }
 
+    /// The node `at` stands for: the action in its part for a stand-in in
+    /// `main`'s group, else `at` itself.
+    fn real(&self, at: SourceRef) -> SourceRef {
+        if let NodeKind::Part { part, index } = self.unit(at.item).body.nodes[at.node].kind
+            && let Some(&item) = self.parts.parts.get(part as usize)
+            && let Some(&node) = self.unit(item).body.roots.get(index as usize)
+        {
+            return SourceRef { item, node };
+        }
+        at
+    }
+
     fn push_entry(
         &mut self,
         kind: EntryKind,
@@ -203,6 +217,7 @@ impl<'a> Emitter<'a> {
 
     /// Emits node `at` starting at `start`, and everything inside it.
     fn emit(&mut self, at: SourceRef, start: Time, outer: Context) {
+        let at = self.real(at);
         let unit = self.unit(at.item);
         let node = &unit.body.nodes[at.node];
         let end = match unit.layout.extent(at.node) {
@@ -286,21 +301,24 @@ impl<'a> Emitter<'a> {
                 };
                 for place in &layout.places {
                     let Some(child_start) = start.checked_add(place.start) else {
-                        self.diagnostics.push(overflow(child(place.child)));
+                        self.diagnostics
+                            .push(overflow(self.real(child(place.child))));
                         continue;
                     };
-                    if unit.body.is_elastic(place.child) {
-                        let elastic = &unit.body.nodes[place.child];
+                    let placed = self.real(child(place.child));
+                    let placed_body = self.unit(placed.item).body;
+                    if placed_body.is_elastic(placed.node) {
+                        let elastic = &placed_body.nodes[placed.node];
                         let mut child_context = Context {
                             shape: elastic.params.shape.or(context.shape),
                             blend: elastic.params.blend.or(context.blend),
                             depth: context.depth + 1,
                             ..context
                         };
-                        self.note_start(child_start, child(place.child), &mut child_context);
-                        self.emit_with_end(child(place.child), child_start, end, child_context);
+                        self.note_start(child_start, placed, &mut child_context);
+                        self.emit_with_end(placed, child_start, end, child_context);
                     } else {
-                        self.emit(child(place.child), child_start, context);
+                        self.emit(placed, child_start, context);
                     }
                 }
             }
@@ -379,7 +397,7 @@ impl<'a> Emitter<'a> {
                     self.push_atomic(entry, parameter, (start, end), context, curve);
                 }
             }
-            NodeKind::Invalid => {}
+            NodeKind::Invalid | NodeKind::Part { .. } => {}
         }
     }
 }

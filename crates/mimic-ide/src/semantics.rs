@@ -1,20 +1,32 @@
-//! The item queries: each definition and `main` is lowered and laid out on
-//! its own, memoised per item (keyed by the file and the item's
-//! [`ItemKey`]), so that an edit re-runs what it touches:
+//! The item queries: each definition, `main` and each of `main`'s parts
+//! (runs of the actions of its group, [`mimic_analysis::parts`]) is
+//! lowered and laid out on its own, memoised per item (keyed by the file
+//! and the item's [`ItemKey`]; a part's key is the hash of its code), so
+//! that an edit re-runs what it touches:
 //!
 //! ```text
-//! parse ─▶ item_tree ─┬▶ item_keys, name_table, definitions   (equal unless items change)
-//!                     └▶ item_green(key) ─┬▶ item_tokens(key)  (whitespace moves tokens)
-//!                                         └▶ item_code(key)    (equal unless code changes)
+//! parse ─▶ item_tree ─┬▶ item_keys                              (changes when a part's code does)
+//!                     ├▶ top_level_keys, name_table, definitions (equal unless definitions change)
+//!                     ├▶ part_keys, part_lengths
+//!                     └▶ item_green(key) ─┬▶ item_tokens(key)    (whitespace moves tokens; main: part_lengths)
+//!                                         └▶ item_code(key)      (equal unless code changes)
 //! item_code, name_table, project_config ─▶ lower_item(key) ─▶ item_body(key)
+//!     (main: part_aligns ◀─ item_body of every part)
 //! item_body ─▶ uses ─▶ recursive_macros
 //! item_body, item_summary(used macros), expression_size ─▶ item_layout(key) ─▶ item_summary(key)
+//!     (main: part_summaries ◀─ item_layout of every part)
 //! item_body, item_layout (every item) ─▶ resolved (pass two, connect)
 //! everything ─▶ analysis (placed diagnostics, source map; re-run on every edit, cheap)
 //! ```
 //!
 //! Every query but `item_tree` and `analysis` compares its result with the
 //! previous one, so a result that did not change stops the re-runs there.
+//! An edit inside `main` gives the part it lies in a new key: that part is
+//! lowered and laid out afresh, `main`'s own lowering and layout re-run
+//! only when an alignment or a summary of a part's action changed. The
+//! per-item queries keep the values of their 16,384 most recently used
+//! memos (salsa's LRU), so the memos of parts that edits replaced do not
+//! pile up.
 
 use std::collections::BTreeSet;
 use std::sync::Arc;
@@ -25,6 +37,7 @@ use mimic_analysis::layout::{Dependencies, ItemLayout, Summary};
 use mimic_analysis::lower::ExpressionDef;
 use mimic_analysis::lower::LowerContext;
 use mimic_analysis::names::{UseGraph, collect_uses};
+use mimic_analysis::params::Align;
 use mimic_analysis::timing::{Timed, Unit};
 use mimic_analysis::{
     DefId, Definition, Definitions, Diagnostic, ExpressionFile, ItemBody, ItemId, ItemKey,
@@ -52,6 +65,55 @@ pub(crate) fn item_keys(db: &dyn salsa::Database, file: SourceFile) -> Arc<Vec<I
     Arc::new(item_tree(db, file).keys())
 }
 
+/// The keys of the definitions and `main`, without `main`'s parts: equal
+/// across edits inside `main`, so what only looks up definitions does not
+/// re-run.
+#[salsa::tracked(returns(clone))]
+pub(crate) fn top_level_keys(db: &dyn salsa::Database, file: SourceFile) -> Arc<Vec<ItemKey>> {
+    let tree = item_tree(db, file);
+    Arc::new(tree.keys()[..tree.top_level_len()].to_vec())
+}
+
+/// The keys of `main`'s parts, in source order.
+#[salsa::tracked(returns(clone))]
+pub(crate) fn part_keys(db: &dyn salsa::Database, file: SourceFile) -> Arc<Vec<ItemKey>> {
+    let tree = item_tree(db, file);
+    Arc::new(tree.parts().iter().map(|&p| tree[p].key.clone()).collect())
+}
+
+/// The lengths of `main`'s parts: where `main`'s own tokens are.
+#[salsa::tracked(returns(clone))]
+pub(crate) fn part_lengths(db: &dyn salsa::Database, file: SourceFile) -> Arc<Vec<u32>> {
+    Arc::new(item_tree(db, file).part_lengths())
+}
+
+/// The alignment of each action of each of `main`'s parts: what
+/// `main`'s own lowering needs of them.
+#[salsa::tracked(returns(clone))]
+pub(crate) fn part_aligns(db: &dyn salsa::Database, file: SourceFile) -> Arc<Vec<Arc<Vec<Align>>>> {
+    Arc::new(
+        part_keys(db, file)
+            .iter()
+            .map(|k| Arc::new(item_body(db, file, k.clone()).root_aligns()))
+            .collect(),
+    )
+}
+
+/// The summary of each action of each of `main`'s parts: what `main`'s
+/// own layout needs of them.
+#[salsa::tracked(returns(clone))]
+pub(crate) fn part_summaries(
+    db: &dyn salsa::Database,
+    file: SourceFile,
+) -> Arc<Vec<Arc<Vec<Summary>>>> {
+    Arc::new(
+        part_keys(db, file)
+            .iter()
+            .map(|k| Arc::new(item_layout(db, file, k.clone()).roots.clone()))
+            .collect(),
+    )
+}
+
 /// What each defined name is.
 #[salsa::tracked(returns(clone))]
 pub(crate) fn name_table(db: &dyn salsa::Database, file: SourceFile) -> Arc<NameTable> {
@@ -65,35 +127,40 @@ pub(crate) fn definitions(db: &dyn salsa::Database, file: SourceFile) -> Arc<Def
 }
 
 /// The tree of one item, exactly.
-#[salsa::tracked(returns(clone))]
+#[salsa::tracked(returns(clone), lru = 16384)]
 pub(crate) fn item_green(db: &dyn salsa::Database, file: SourceFile, key: ItemKey) -> ItemGreen {
     let tree = item_tree(db, file);
     ItemGreen(tree.find(&key).map(|id| tree[id].green.clone()))
 }
 
 /// The tree of one item, compared without trivia.
-#[salsa::tracked(returns(clone))]
+#[salsa::tracked(returns(clone), lru = 16384)]
 pub(crate) fn item_code(db: &dyn salsa::Database, file: SourceFile, key: ItemKey) -> ItemCode {
     ItemCode(item_green(db, file, key).0)
 }
 
-/// The significant tokens of one item (they move when whitespace does).
-#[salsa::tracked(returns(clone))]
+/// The significant tokens of one item (they move when whitespace does;
+/// `main`'s also when its parts' lengths do).
+#[salsa::tracked(returns(clone), lru = 16384)]
 pub(crate) fn item_tokens(
     db: &dyn salsa::Database,
     file: SourceFile,
     key: ItemKey,
 ) -> Arc<TokenTable> {
-    Arc::new(
-        item_green(db, file, key)
-            .0
-            .map_or_else(TokenTable::default, |g| TokenTable::new(&g)),
-    )
+    let is_main = key.kind == ItemKind::Main;
+    let Some(green) = item_green(db, file, key).0 else {
+        return Arc::new(TokenTable::default());
+    };
+    Arc::new(if is_main {
+        TokenTable::with_parts(&green, &part_lengths(db, file))
+    } else {
+        TokenTable::new(&green)
+    })
 }
 
 /// The lowering of one item: position-free, so equal after edits of
 /// whitespace, comments and other items.
-#[salsa::tracked(returns(clone))]
+#[salsa::tracked(returns(clone), lru = 16384)]
 pub(crate) fn lower_item(
     db: &dyn salsa::Database,
     file: SourceFile,
@@ -106,6 +173,11 @@ pub(crate) fn lower_item(
     let names = name_table(db, file);
     let links = file.links(db);
     let loader = DbLoader { db, links: &links };
+    let parts = match key.kind {
+        ItemKind::Main => part_aligns(db, file),
+        _ => Arc::default(),
+    };
+    // Anchors count significant tokens, so `main`'s need no part lengths.
     let tokens = TokenTable::new(&green);
     let syntax = mimic_syntax::SyntaxNode::new_root(green);
     Arc::new(mimic_analysis::lower::lower_item(
@@ -116,13 +188,14 @@ pub(crate) fn lower_item(
             config: &config.config,
             names: &names,
             loader: &loader,
+            parts: &parts,
         },
     ))
 }
 
 /// The body of one item: equal when only its diagnostics or source map
 /// changed.
-#[salsa::tracked(returns(clone))]
+#[salsa::tracked(returns(clone), lru = 16384)]
 pub(crate) fn item_body(db: &dyn salsa::Database, file: SourceFile, key: ItemKey) -> Arc<ItemBody> {
     Arc::clone(&lower_item(db, file, key).body)
 }
@@ -145,11 +218,8 @@ pub(crate) fn uses(db: &dyn salsa::Database, file: SourceFile) -> Arc<Uses> {
         .iter()
         .map(|k| item_body(db, file, k.clone()))
         .collect();
-    let main = keys
-        .iter()
-        .position(|k| k.kind == ItemKind::Main)
-        .map(item_id);
-    let uses = collect_uses(main, &defs, &|item| &*bodies[item_index(item)]);
+    let main_items = items_of_kind(&keys, &[ItemKind::Main, ItemKind::Part]);
+    let uses = collect_uses(&main_items, &defs, &|item| &*bodies[item_index(item)]);
     let graph = UseGraph::new(&defs, &uses);
     Arc::new(Uses { uses, graph })
 }
@@ -167,23 +237,37 @@ pub(crate) fn recursive_macros(db: &dyn salsa::Database, file: SourceFile) -> Ar
     )
 }
 
+/// The ids of the items of these kinds, in the order of `keys`.
+fn items_of_kind(keys: &[ItemKey], kinds: &[ItemKind]) -> Vec<ItemId> {
+    keys.iter()
+        .enumerate()
+        .filter(|(_, k)| kinds.contains(&k.kind))
+        .map(|(i, _)| item_id(i))
+        .collect()
+}
+
 /// How many parameters an expression item sets.
-#[salsa::tracked(returns(copy))]
+#[salsa::tracked(returns(copy), lru = 16384)]
 pub(crate) fn expression_size(db: &dyn salsa::Database, file: SourceFile, key: ItemKey) -> usize {
     item_body(db, file, key).levels().len()
 }
 
 /// Pass one of one item.
-#[salsa::tracked(returns(clone))]
+#[salsa::tracked(returns(clone), lru = 16384)]
 pub(crate) fn item_layout(
     db: &dyn salsa::Database,
     file: SourceFile,
     key: ItemKey,
 ) -> Arc<ItemLayout> {
+    let parts = match key.kind {
+        ItemKind::Main => part_summaries(db, file),
+        _ => Arc::default(),
+    };
     let body = item_body(db, file, key);
     let defs = definitions(db, file);
     let recursive = recursive_macros(db, file);
-    let keys = item_keys(db, file);
+    // Definitions are top-level items: their ids do not depend on the parts.
+    let keys = top_level_keys(db, file);
     let key_of = |item: ItemId| keys[item_index(item)].clone();
     let summary = |item: ItemId| item_summary(db, file, key_of(item));
     let levels = |item: ItemId| expression_size(db, file, key_of(item));
@@ -194,12 +278,16 @@ pub(crate) fn item_layout(
         &Dependencies {
             macro_summary: &macro_summary,
             expression_size: &expression_size,
+            part_summary: &|part, index| {
+                let roots = parts.get(part as usize)?;
+                roots.get(index as usize).copied()
+            },
         },
     ))
 }
 
 /// What users of a macro see of its layout.
-#[salsa::tracked(returns(copy))]
+#[salsa::tracked(returns(copy), lru = 16384)]
 pub(crate) fn item_summary(
     db: &dyn salsa::Database,
     file: SourceFile,
@@ -232,12 +320,11 @@ pub(crate) fn resolved(db: &dyn salsa::Database, file: SourceFile) -> Arc<Timed>
         .zip(&layouts)
         .map(|(body, layout)| Unit { body, layout })
         .collect();
-    let main = keys
-        .iter()
-        .position(|k| k.kind == ItemKind::Main)
-        .map(item_id);
+    let main = items_of_kind(&keys, &[ItemKind::Main]).first().copied();
+    let parts = items_of_kind(&keys, &[ItemKind::Part]);
     Arc::new(assemble::resolve_program(
         main,
+        &parts,
         &units,
         &defs,
         &config.config,

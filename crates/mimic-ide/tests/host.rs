@@ -147,7 +147,11 @@ fn an_edit_inside_a_definition_reruns_only_its_lowering_and_layout() {
     let longer = ITEMS.replace("in=0.2", "in=0.5");
     let count = after_edit(&mut host, &path, file, &longer);
     assert_eq!(count("lower_item("), 1);
-    assert_eq!(count("item_layout("), 3, "nod, both and main");
+    assert_eq!(
+        count("item_layout("),
+        4,
+        "nod, both, the part of main that uses both, and main"
+    );
 }
 
 #[test]
@@ -175,12 +179,118 @@ fn an_edit_of_main_reruns_no_definition() {
     let (mut host, path, file) = items_host();
     let edited = ITEMS.replace("value=0.5", "value=0.6");
     let count = after_edit(&mut host, &path, file, &edited);
-    assert_eq!(count("lower_item("), 1, "main only");
-    assert_eq!(count("item_layout("), 1, "main only");
+    assert_eq!(count("lower_item("), 1, "main's one part only");
+    assert_eq!(count("item_layout("), 1, "main's one part only");
     // A new use of a macro in `main`: still no definition re-lowered.
     let edited = ITEMS.replace("  blink;\n", "  blink;\n  nod;\n");
     let count = after_edit(&mut host, &path, file, &edited);
-    assert_eq!(count("lower_item("), 1, "main only");
+    assert_eq!(
+        count("lower_item("),
+        2,
+        "main's part, and main, which has one more action"
+    );
+}
+
+/// A `main` of `n` actions, each on its own line.
+fn long_main(n: usize) -> String {
+    let mut text = String::from("def blink { eyelid <in=0.1, out=0.1, value=1>; }\nmain {\n");
+    for i in 0..n {
+        match i % 3 {
+            0 => text.push_str(&format!("  jaw <in=0.5, out=0.5, value=0.{}>;\n", i % 10)),
+            1 => text.push_str("  [ blink; brow <in=0.2, value=0.4>; ]\n"),
+            _ => text.push_str(&format!("  smile <in=0.{}, value=1>;\n", 1 + i % 9)),
+        }
+    }
+    text.push_str("}\n");
+    text
+}
+
+/// Applies one edit through the incremental reparse, checks diagnostics
+/// and lenses against a fresh host and returns the query counts.
+fn after_incremental_edit(
+    host: &mut AnalysisHost,
+    path: &Path,
+    file: mimic_ide::FileId,
+    text: &mut String,
+    range: std::ops::Range<usize>,
+    new_text: &str,
+) -> impl Fn(&str) -> usize + use<> {
+    host.edit_file(
+        path,
+        &[mimic_ide::TextEdit {
+            range: (range.start as u32, range.end as u32),
+            new_text: new_text.to_string(),
+        }],
+    );
+    text.replace_range(range, new_text);
+    let snap = host.snapshot();
+    let diagnostics = snap.diagnostics(file).unwrap();
+    let lenses = snap.code_lenses(file).unwrap();
+    let log = host.take_query_log();
+    let mut fresh = AnalysisHost::new();
+    let fresh_file = fresh.set_file_text(path, Arc::from(text.as_str()));
+    let fresh_snap = fresh.snapshot();
+    assert_eq!(diagnostics, fresh_snap.diagnostics(fresh_file).unwrap());
+    assert_eq!(lenses, fresh_snap.code_lenses(fresh_file).unwrap());
+    move |query: &str| log.iter().filter(|l| l.starts_with(query)).count()
+}
+
+#[test]
+fn an_edit_inside_a_long_main_relowers_one_part() {
+    let mut text = long_main(900);
+    let mut host = AnalysisHost::new();
+    let path = PathBuf::from("/mimic-host-test/long.mimic");
+    let file = host.set_file_text(&path, Arc::from(text.as_str()));
+    assert!(host.snapshot().diagnostics(file).unwrap().is_empty());
+    host.snapshot().code_lenses(file).unwrap();
+    host.set_query_logging(true);
+    let middle = text.len() / 2;
+    let at = middle + text[middle..].find("value=0.").unwrap() + "value=0.".len();
+
+    // A digit of a value: one part lowered and laid out, `main` not.
+    let count = after_incremental_edit(&mut host, &path, file, &mut text, at..at + 1, "7");
+    assert_eq!(count("lower_item("), 1);
+    assert_eq!(count("item_layout("), 1);
+    assert_eq!(count("resolved("), 1);
+
+    // A new line with an action: its part, a neighbour at most, and
+    // `main`, which has one more action.
+    let line = at + text[at..].find('\n').unwrap() + 1;
+    let count = after_incremental_edit(
+        &mut host,
+        &path,
+        file,
+        &mut text,
+        line..line,
+        "  jaw <in=0.3, value=0.2>;\n",
+    );
+    assert!(
+        (2..=3).contains(&count("lower_item(")),
+        "{}",
+        count("lower_item(")
+    );
+
+    // A comment inside `main`: nothing lowered, laid out or timed.
+    let count = after_incremental_edit(&mut host, &path, file, &mut text, line..line, "  // x\n");
+    assert_eq!(count("lower_item("), 0);
+    assert_eq!(count("item_layout("), 0);
+    assert_eq!(count("resolved("), 0);
+
+    // Deleting a whole group and a broken edit: still equal to a fresh
+    // analysis (checked by `after_incremental_edit`).
+    let group = text.find("  [ blink;").unwrap();
+    let end = group + text[group..].find('\n').unwrap() + 1;
+    let count = after_incremental_edit(&mut host, &path, file, &mut text, group..end, "");
+    assert!(count("lower_item(") <= 4, "{}", count("lower_item("));
+    let brace = text.rfind('}').unwrap();
+    let _counts = after_incremental_edit(
+        &mut host,
+        &path,
+        file,
+        &mut text,
+        brace - 10..brace - 9,
+        "<",
+    );
 }
 
 #[test]

@@ -167,6 +167,10 @@ syntax_kinds! {
         KEY_VALUES,
         /// Tokens the parser could not place (stray tokens, bare file names, too deep nesting).
         ERROR,
+        /// Never made by the parser: in the tree the analysis keeps of `main`
+        /// (its skeleton), the empty stand-in for one run of its actions that
+        /// is analysed as an item of its own.
+        PART,
     }
 }
 

@@ -1,0 +1,327 @@
+//! `main`'s parts: the actions of `main`'s group, cut into runs that are
+//! analysed as items of their own, so that an edit inside `main` re-lowers
+//! and re-lays-out one run, not all of `main`.
+//!
+//! The runs are cut where the content says, not by position, so that
+//! adding or deleting an action moves no boundary but the ones next to it:
+//! a run ends after an action whose code hashes to a *cut* (one in
+//! [`CUT_ONE_IN`]) once it holds [`MIN_ACTIONS`], and after
+//! [`MAX_ACTIONS`] in any case. Everything between the group's brackets
+//! (whitespace, comments, stray tokens) belongs to the run it lies in, so
+//! the runs cover that text without a gap.
+//!
+//! `main` itself is kept as a *skeleton*: its tree with each run replaced
+//! by an empty [`SyntaxKind::PART`] node. The skeleton's significant
+//! tokens are `main`'s own (its keyword, parameters and brackets), in the
+//! same order as in the file, so anchors into it mean the same in both.
+//!
+//! The hash of an action's code is kept per tree node (by address, with
+//! the node held so that the address cannot be reused): the reparse shares
+//! every subtree an edit did not touch, so after an edit only the new
+//! nodes are hashed.
+
+use std::collections::HashMap;
+use std::hash::{Hash, Hasher};
+use std::sync::{Mutex, PoisonError};
+
+use mimic_syntax::SyntaxKind::{self, *};
+use rowan::{GreenNode, GreenNodeData, GreenToken, NodeOrToken};
+use rustc_hash::{FxBuildHasher, FxHasher};
+
+/// A run ends at a cut when the hash of an action's code is a multiple of
+/// this.
+pub const CUT_ONE_IN: u64 = 32;
+/// The fewest actions a run holds before it may end at a cut.
+pub const MIN_ACTIONS: usize = 8;
+/// The most actions a run holds.
+pub const MAX_ACTIONS: usize = 512;
+
+/// One run of `main`'s actions, as an item's tree.
+pub(crate) struct Piece {
+    /// A node of the kind of `main`'s group, holding the run's elements.
+    pub(crate) green: GreenNode,
+    /// Its byte offset from `main`'s start.
+    pub(crate) offset: u32,
+    /// The hash of its code (its actions' code, in order).
+    pub(crate) hash: u64,
+}
+
+/// `main` cut into its skeleton and its runs.
+pub(crate) struct Split {
+    /// `main`'s tree with every run replaced by an empty `PART` node.
+    pub(crate) skeleton: GreenNode,
+    /// The runs, in source order.
+    pub(crate) pieces: Vec<Piece>,
+}
+
+type Element = NodeOrToken<GreenNode, GreenToken>;
+
+fn kind_of(raw: rowan::SyntaxKind) -> SyntaxKind {
+    SyntaxKind::from_raw(raw.0).unwrap_or(ERROR)
+}
+
+fn is_action(kind: SyntaxKind) -> bool {
+    matches!(kind, NAMED_ACTION | KEYFRAME_ACTION | GROUP_ACTION)
+}
+
+/// Cuts the `MAIN` node `main`; `None` when its group has no action.
+pub(crate) fn split_main(main: &GreenNodeData) -> Option<Split> {
+    let mut group_offset = 0u32;
+    let mut group_index = None;
+    for (i, child) in main.children().enumerate() {
+        if let NodeOrToken::Node(node) = child
+            && matches!(kind_of(node.kind()), SEQUENCE | PARALLEL)
+        {
+            group_index = Some(i);
+            break;
+        }
+        group_offset += u32::from(child.text_len());
+    }
+    let group_index = group_index?;
+    let group = main.children().nth(group_index)?.into_node()?;
+    let elements: Vec<Element> = group.children().map(|c| c.to_owned()).collect();
+    let is_token = |e: Option<&Element>, kinds: [SyntaxKind; 2]| {
+        e.and_then(|e| e.as_token())
+            .is_some_and(|t| kinds.contains(&kind_of(t.kind())))
+    };
+    let first = usize::from(is_token(elements.first(), [L_BRACE, L_BRACK]));
+    let last = if elements.len() > first && is_token(elements.last(), [R_BRACE, R_BRACK]) {
+        elements.len() - 1
+    } else {
+        elements.len()
+    };
+    let pieces = cut(&elements[first..last], group.kind(), {
+        let open: u32 = elements[..first]
+            .iter()
+            .map(|e| u32::from(e.text_len()))
+            .sum();
+        group_offset + open
+    });
+    if pieces.is_empty() {
+        return None;
+    }
+    let placeholder = GreenNode::new(PART.into(), std::iter::empty());
+    let skeleton_elements: Vec<Element> = elements[..first]
+        .iter()
+        .cloned()
+        .chain(
+            pieces
+                .iter()
+                .map(|_| NodeOrToken::Node(placeholder.clone())),
+        )
+        .chain(elements[last..].iter().cloned())
+        .collect();
+    let skeleton_group = GreenNode::new(group.kind(), skeleton_elements);
+    let skeleton = GreenNode::new(
+        main.kind(),
+        main.children().enumerate().map(|(i, child)| {
+            if i == group_index {
+                NodeOrToken::Node(skeleton_group.clone())
+            } else {
+                child.to_owned()
+            }
+        }),
+    );
+    Some(Split { skeleton, pieces })
+}
+
+/// Cuts the elements of a group between its brackets into runs; `offset`
+/// is the first element's offset from `main`'s start.
+fn cut(elements: &[Element], kind: rowan::SyntaxKind, mut offset: u32) -> Vec<Piece> {
+    let mut cache = HASHES.lock().unwrap_or_else(PoisonError::into_inner);
+    let mut used = 0usize;
+    let mut pieces = Vec::new();
+    let mut run: Vec<Element> = Vec::new();
+    let mut run_offset = offset;
+    let mut actions = 0usize;
+    let mut hasher = FxHasher::default();
+    let mut at_cut = false;
+    let mut total = 0usize;
+    let mut close = |run: &mut Vec<Element>, hasher: &mut FxHasher, start: u32| {
+        pieces.push(Piece {
+            green: GreenNode::new(kind, run.drain(..)),
+            offset: start,
+            hash: std::mem::take(hasher).finish(),
+        });
+    };
+    for element in elements {
+        if let NodeOrToken::Node(node) = element
+            && is_action(kind_of(node.kind()))
+        {
+            if actions >= MAX_ACTIONS || (actions >= MIN_ACTIONS && at_cut) {
+                close(&mut run, &mut hasher, run_offset);
+                run_offset = offset;
+                actions = 0;
+            }
+            let code = cache.hash_of(node);
+            used += 1;
+            code.hash(&mut hasher);
+            at_cut = code.is_multiple_of(CUT_ONE_IN);
+            actions += 1;
+            total += 1;
+        }
+        offset += u32::from(element.text_len());
+        run.push(element.clone());
+    }
+    if total > 0 {
+        close(&mut run, &mut hasher, run_offset);
+    }
+    cache.prune(used);
+    pieces
+}
+
+/// The hashes of the code of the action nodes seen lately, by address.
+#[derive(Default)]
+struct HashCache {
+    /// Node address → the node (held, so the address stays its own) and
+    /// the hash of its code, with the generation that last used it.
+    map: HashMap<usize, (GreenNode, u64, u64), FxBuildHasher>,
+    generation: u64,
+}
+
+static HASHES: Mutex<Option<HashCache>> = Mutex::new(None);
+
+trait CacheSlot {
+    fn hash_of(&mut self, node: &GreenNode) -> u64;
+    fn prune(&mut self, used: usize);
+}
+
+impl CacheSlot for Option<HashCache> {
+    fn hash_of(&mut self, node: &GreenNode) -> u64 {
+        let cache = self.get_or_insert_with(HashCache::default);
+        let generation = cache.generation;
+        let key = std::ptr::from_ref::<GreenNodeData>(node) as usize;
+        let entry = cache
+            .map
+            .entry(key)
+            .or_insert_with(|| (node.clone(), code_hash(node), generation));
+        entry.2 = generation;
+        entry.1
+    }
+
+    /// Ends a generation; forgets the nodes not used lately once the cache
+    /// holds many more than one tree uses.
+    fn prune(&mut self, used: usize) {
+        let cache = self.get_or_insert_with(HashCache::default);
+        if cache.map.len() > 2 * used + 4096 {
+            let generation = cache.generation;
+            cache.map.retain(|_, entry| entry.2 == generation);
+        }
+        cache.generation += 1;
+    }
+}
+
+/// The hash of a tree's code: its nodes' kinds and its significant
+/// tokens, whatever whitespace and comments lie between them.
+pub(crate) fn code_hash(node: &GreenNodeData) -> u64 {
+    let mut hasher = FxHasher::default();
+    let mut stack = vec![node.children()];
+    node.kind().0.hash(&mut hasher);
+    while let Some(children) = stack.last_mut() {
+        match children.next() {
+            None => {
+                stack.pop();
+                u16::MAX.hash(&mut hasher);
+            }
+            Some(NodeOrToken::Node(n)) => {
+                n.kind().0.hash(&mut hasher);
+                stack.push(n.children());
+            }
+            Some(NodeOrToken::Token(t)) => {
+                if !kind_of(t.kind()).is_trivia() {
+                    t.kind().0.hash(&mut hasher);
+                    t.text().hash(&mut hasher);
+                }
+            }
+        }
+    }
+    hasher.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn main_of(text: &str) -> GreenNode {
+        let parse = mimic_syntax::parse(text);
+        let node = parse
+            .syntax_node()
+            .children()
+            .find(|n| n.kind() == MAIN)
+            .expect("a main");
+        node.green().into_owned()
+    }
+
+    fn program(actions: usize) -> String {
+        let mut text = String::from("main <left=1> {\n");
+        for i in 0..actions {
+            text.push_str(&format!("  jaw <in=0.1, value=0.{i}>; // action {i}\n"));
+        }
+        text.push_str("}\n");
+        text
+    }
+
+    #[test]
+    fn runs_cover_the_group_between_its_brackets() {
+        let text = program(200);
+        let main = main_of(&text);
+        let split = split_main(&main).expect("actions");
+        assert!(split.pieces.len() > 1, "{} runs", split.pieces.len());
+        let open = text.find('{').unwrap() + 1;
+        let close = text.rfind('}').unwrap();
+        let mut at = open as u32;
+        for piece in &split.pieces {
+            assert_eq!(piece.offset, at);
+            at += u32::from(piece.green.text_len());
+        }
+        assert_eq!(at as usize, close);
+        // The skeleton keeps `main`'s own tokens and nothing of the runs.
+        let skeleton = mimic_syntax::SyntaxNode::new_root(split.skeleton.clone()).to_string();
+        assert_eq!(skeleton, "main <left=1> {}\n".trim_end());
+    }
+
+    #[test]
+    fn an_edit_moves_only_the_boundaries_next_to_it() {
+        let text = program(2000);
+        let before = split_main(&main_of(&text)).expect("actions");
+        // Delete the 1000th action.
+        let start = text.find("  jaw <in=0.1, value=0.1000>").unwrap();
+        let end = start + text[start..].find('\n').unwrap() + 1;
+        let edited = format!("{}{}", &text[..start], &text[end..]);
+        let after = split_main(&main_of(&edited)).expect("actions");
+        let hashes = |s: &Split| s.pieces.iter().map(|p| p.hash).collect::<Vec<_>>();
+        let (a, b) = (hashes(&before), hashes(&after));
+        let same = a.iter().filter(|h| b.contains(h)).count();
+        assert!(
+            same + 3 >= a.len(),
+            "{same} of {} runs kept after deleting one action",
+            a.len()
+        );
+        let sizes: Vec<u32> = before
+            .pieces
+            .iter()
+            .map(|p| p.green.children().filter(|c| c.as_node().is_some()).count() as u32)
+            .collect();
+        assert!(sizes.iter().all(|&n| n as usize <= MAX_ACTIONS));
+        assert!(
+            sizes[..sizes.len() - 1]
+                .iter()
+                .all(|&n| n as usize >= MIN_ACTIONS)
+        );
+    }
+
+    #[test]
+    fn code_hash_ignores_trivia() {
+        let a = main_of("main { jaw <in=1, value=1>; }");
+        let b = main_of("main {\n  // note\n  jaw <in=1,value=1>;\n}");
+        let c = main_of("main { jaw <in=1, value=2>; }");
+        assert_eq!(code_hash(&a), code_hash(&b));
+        assert_ne!(code_hash(&a), code_hash(&c));
+    }
+
+    #[test]
+    fn a_group_without_actions_is_not_cut() {
+        assert!(split_main(&main_of("main { }")).is_none());
+        assert!(split_main(&main_of("main")).is_none());
+    }
+}
