@@ -16,7 +16,7 @@ use std::collections::BTreeMap;
 use mimic_analysis::{AtomicAction, Curve, Name, ResolvedProgram, Time};
 
 use crate::Options;
-use crate::instants::Instants;
+use crate::instants::{Instants, upper_bound};
 use crate::report::{TrackDiagnostic, compile_with_diagnostics};
 
 /// The range of levels an action's curve takes.
@@ -72,9 +72,34 @@ pub fn blended_bound(actions: &[AtomicAction], ids: &[usize], rest: f64) -> (f64
     (lo, hi)
 }
 
+/// Whether the blended value of the actions `ids` (rest `rest`) is surely
+/// finite: every level is, and the rest plus the sum of all their positive
+/// (negative) offsets stays finite with a factor of two to spare, which
+/// bounds the sum of any of them active together however it is rounded.
+/// One pass, no sorting: enough for a parameter without a range.
+fn surely_finite(actions: &[AtomicAction], ids: &[usize], rest: f64) -> bool {
+    let (mut up, mut down) = (0.0f64, 0.0f64);
+    for &i in ids {
+        let action = &actions[i];
+        if action.active.is_none() {
+            continue;
+        }
+        let (l, h) = levels(action);
+        if !l.is_finite() || !h.is_finite() {
+            return false;
+        }
+        up += (h - rest).max(0.0);
+        down += (l - rest).min(0.0);
+    }
+    (rest + 2.0 * up).is_finite() && (rest + 2.0 * down).is_finite()
+}
+
 /// Whether the track of `ids` may be clamped or not finite.
 fn at_risk(program: &ResolvedProgram, name: &Name, ids: &[usize]) -> bool {
     let info = program.parameters.get(name).copied().unwrap_or_default();
+    if info.min.is_none() && info.max.is_none() && surely_finite(&program.actions, ids, info.rest) {
+        return false;
+    }
     let (lo, hi) = blended_bound(&program.actions, ids, info.rest);
     !lo.is_finite()
         || !hi.is_finite()
@@ -82,13 +107,14 @@ fn at_risk(program: &ResolvedProgram, name: &Name, ids: &[usize]) -> bool {
         || info.max.is_some_and(|max| hi > max)
 }
 
-/// The diagnostics of compiling `program`, computed as cheaply as possible.
-pub fn check_program(program: &ResolvedProgram, options: &Options) -> Vec<TrackDiagnostic> {
-    let mut members: BTreeMap<&Name, Vec<usize>> = BTreeMap::new();
-    for (i, action) in program.actions.iter().enumerate() {
-        members.entry(&action.parameter).or_default().push(i);
-    }
-    let estimate: f64 = members
+/// The estimate of the sampling instants of every track (`members`: the
+/// actions of each parameter).
+fn estimate(
+    program: &ResolvedProgram,
+    members: &BTreeMap<&Name, Vec<usize>>,
+    options: &Options,
+) -> f64 {
+    members
         .values()
         .map(|ids| {
             Instants::new(
@@ -98,8 +124,25 @@ pub fn check_program(program: &ResolvedProgram, options: &Options) -> Vec<TrackD
             )
             .estimate()
         })
+        .sum()
+}
+
+/// The diagnostics of compiling `program`, computed as cheaply as possible.
+pub fn check_program(program: &ResolvedProgram, options: &Options) -> Vec<TrackDiagnostic> {
+    let mut members: BTreeMap<&Name, Vec<usize>> = BTreeMap::new();
+    for (i, action) in program.actions.iter().enumerate() {
+        members.entry(&action.parameter).or_default().push(i);
+    }
+    // The cheap bound first: most programs are far below the limit.
+    let bound: f64 = members
+        .values()
+        .map(|ids| {
+            let actions: Vec<&AtomicAction> = ids.iter().map(|&i| &program.actions[i]).collect();
+            upper_bound(&actions, program.duration, options.rate)
+        })
         .sum();
-    if estimate > options.max_samples as f64 {
+    let limit = options.max_samples as f64;
+    if bound > limit && estimate(program, &members, options) > limit {
         return compile_with_diagnostics(program, options).1;
     }
     let risky: Vec<&Name> = members
@@ -172,6 +215,42 @@ mod tests {
             let (cheap, full) = check(config, text);
             assert_eq!(cheap, full, "{text}");
         }
+    }
+
+    #[test]
+    fn without_a_range_only_an_overflowing_sum_is_at_risk() {
+        for (text, at_risk) in [
+            (
+                "main [ a <value=1e308, hold=1>; a <value=1e308, hold=1>; ]",
+                true,
+            ),
+            (
+                "main [ a <value=1e300, hold=1>; a <value=1e300, hold=1>; ]",
+                false,
+            ),
+            (
+                "main { a <value=1e308, hold=1>; a <value=1e308, hold=1>; }",
+                true,
+            ),
+        ] {
+            let (cheap, full) = check("", text);
+            assert_eq!(cheap, full, "{text}");
+            // The sum of two of 1e308 overflows whether or not they overlap
+            // in the sweep: the cheap pass sends both to the full check.
+            let parse = mimic_syntax::parse(text);
+            let analysis = analyze(text, &parse, &Config::default(), &NoFiles);
+            let program = analysis.program.unwrap();
+            assert_eq!(
+                !surely_finite(&program.actions, &[0, 1], 0.0),
+                at_risk,
+                "{text}"
+            );
+        }
+        let (cheap, _) = check(
+            "",
+            "main [ a <value=1e308, hold=1>; a <value=1e308, hold=1>; ]",
+        );
+        assert_eq!(cheap.len(), 1, "{cheap:?}");
     }
 
     #[test]
