@@ -141,10 +141,14 @@ pub fn resolve_program(
     if let Some(program) = &mut timed.program {
         timed.connect = crate::connect::resolve_levels(program, &|p| config.parameter_info(p).rest);
         for action in &program.actions {
-            program
-                .parameters
-                .entry(action.parameter.clone())
-                .or_insert_with(|| config.parameter_info(&action.parameter));
+            // Looked up before inserting: most actions' parameters are
+            // there already, and the key would be cloned for nothing.
+            if !program.parameters.contains_key(&action.parameter) {
+                program.parameters.insert(
+                    action.parameter.clone(),
+                    config.parameter_info(&action.parameter),
+                );
+            }
         }
     }
     timed

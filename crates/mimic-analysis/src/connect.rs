@@ -9,6 +9,8 @@
 
 use std::collections::HashMap;
 
+use rustc_hash::FxBuildHasher;
+
 use crate::diagnostic::{Code, NodeDiagnostic};
 use crate::resolved::{Curve, Name, ResolvedProgram};
 use crate::time::Time;
@@ -20,17 +22,16 @@ pub fn resolve_levels(
     rest_of: &dyn Fn(&str) -> f64,
 ) -> Vec<NodeDiagnostic> {
     let mut diagnostics = Vec::new();
-    let mut by_parameter: HashMap<Name, Vec<usize>> = HashMap::new();
+    let activations: Vec<Time> = program.actions.iter().map(|a| a.activation()).collect();
+    let mut by_parameter: HashMap<&str, Vec<usize>, FxBuildHasher> = HashMap::default();
     for (i, action) in program.actions.iter().enumerate() {
         if action.duration() > Time::ZERO {
-            by_parameter
-                .entry(action.parameter.clone())
-                .or_default()
-                .push(i);
+            by_parameter.entry(&action.parameter).or_default().push(i);
         }
     }
     for candidates in by_parameter.values_mut() {
-        candidates.sort_by_key(|&i| (program.actions[i].activation(), i));
+        // Stable, and pushed in index order: ties stay in index order.
+        candidates.sort_by_key(|&i| activations[i]);
     }
     let mut targets = vec![false; program.actions.len()];
     let mut nexts: Vec<Option<usize>> = vec![None; program.actions.len()];
@@ -46,9 +47,9 @@ pub fn resolve_levels(
         };
         let after = action.start.saturating_add(*fade_in).saturating_add(*hold);
         let candidates = by_parameter
-            .get(&action.parameter)
+            .get(&*action.parameter)
             .map_or(&[][..], Vec::as_slice);
-        let first = candidates.partition_point(|&c| program.actions[c].activation() < after);
+        let first = candidates.partition_point(|&c| activations[c] < after);
         let next = candidates[first..].iter().copied().find(|&c| c != i);
         match next {
             Some(next) => {
@@ -72,9 +73,16 @@ pub fn resolve_levels(
         }
     }
     let start_levels: Vec<f64> = program.actions.iter().map(|a| a.start_level()).collect();
-    let activations: Vec<Time> = program.actions.iter().map(|a| a.activation()).collect();
+    let mut rests: HashMap<Name, f64, FxBuildHasher> = HashMap::default();
     for (i, action) in program.actions.iter_mut().enumerate() {
-        let rest = rest_of(&action.parameter);
+        let rest = match rests.get(&action.parameter) {
+            Some(&rest) => rest,
+            None => {
+                let rest = rest_of(&action.parameter);
+                rests.insert(action.parameter.clone(), rest);
+                rest
+            }
+        };
         let duration = action.duration();
         let start = action.start;
         action.active = match &mut action.curve {

@@ -82,7 +82,7 @@ pub struct Definitions {
     /// In source order, duplicates included.
     pub list: Arena<Definition>,
     /// The first definition of each name.
-    pub by_name: HashMap<Name, DefId>,
+    pub by_name: HashMap<Name, DefId, rustc_hash::FxBuildHasher>,
 }
 
 impl Definitions {

@@ -161,7 +161,8 @@ impl<'a> Emitter<'a> {
     /// The node `at` stands for: the action in its part for a stand-in in
     /// `main`'s group, else `at` itself.
     fn real(&self, at: SourceRef) -> SourceRef {
-        if let NodeKind::Part { part, index } = self.unit(at.item).body.nodes[at.node].kind
+        if at.item == self.parts.main
+            && let NodeKind::Part { part, index } = self.unit(at.item).body.nodes[at.node].kind
             && let Some(&item) = self.parts.parts.get(part as usize)
             && let Some(&node) = self.unit(item).body.roots.get(index as usize)
         {
