@@ -101,7 +101,7 @@ fn context(root: &SyntaxNode, offset: u32) -> (Option<SyntaxToken>, Context) {
     let touching = if offset == 0 {
         None
     } else {
-        root.token_at_offset(TextSize::from(offset)).left_biased()
+        mimic_syntax::token_at_offset(root, TextSize::from(offset)).left_biased()
     };
     if let Some(t) = &touching {
         let (start, end) = token_range(t);

@@ -121,7 +121,7 @@ fn signature_help(
 /// The parameter list whose `<` is before `offset` and whose `>` (if
 /// any) is at or after it.
 fn param_list_at(root: &SyntaxNode, offset: u32) -> Option<SyntaxNode> {
-    let token = root.token_at_offset(TextSize::from(offset)).left_biased()?;
+    let token = mimic_syntax::token_at_offset(root, TextSize::from(offset)).left_biased()?;
     token.parent_ancestors().find(|n| {
         if n.kind() != PARAM_LIST {
             return false;

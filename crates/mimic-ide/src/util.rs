@@ -61,7 +61,7 @@ fn is_word(kind: SyntaxKind) -> bool {
 /// string, keyword) if one touches it, else the non-trivia one.
 pub(crate) fn token_at(root: &SyntaxNode, offset: u32) -> Option<SyntaxToken> {
     let offset = offset.min(u32::from(root.text_range().end()));
-    let at = root.token_at_offset(TextSize::from(offset));
+    let at = mimic_syntax::token_at_offset(root, TextSize::from(offset));
     let score = |t: &SyntaxToken| {
         if is_word(t.kind()) {
             2
@@ -84,7 +84,7 @@ pub(crate) fn token_before(root: &SyntaxNode, offset: u32) -> Option<SyntaxToken
     let mut token = if offset == 0 {
         return None;
     } else {
-        root.token_at_offset(TextSize::from(offset)).left_biased()?
+        mimic_syntax::token_at_offset(root, TextSize::from(offset)).left_biased()?
     };
     loop {
         if !token.kind().is_trivia() && u32::from(token.text_range().end()) <= offset {
