@@ -19,6 +19,7 @@ pub mod convert;
 pub mod diagnostics;
 pub mod disk_reads;
 pub mod documents;
+pub mod memory;
 pub mod messages;
 pub mod preview;
 pub mod progress;

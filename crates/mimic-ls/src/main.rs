@@ -5,7 +5,10 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match mimic_ls::parse_args(&args) {
-        Ok(mimic_ls::Cli::Stdio) => mimic_ls::run_stdio(),
+        Ok(mimic_ls::Cli::Stdio) => {
+            mimic_ls::memory::limit_arenas();
+            mimic_ls::run_stdio()
+        }
         Ok(mimic_ls::Cli::Version) => {
             println!("mimic-ls {}", env!("CARGO_PKG_VERSION"));
             ExitCode::SUCCESS
