@@ -159,8 +159,19 @@ impl std::error::Error for TracksError {}
 const COUNT_WALK_LIMIT: f64 = 200_000_000.0;
 
 /// Frames times tracks below which `jobs = 0` compiles on the calling
-/// thread.
-const PARALLEL_WORK: usize = 50_000;
+/// thread: about 0.4 ms of curved frames (the paper's example, 2 tracks of
+/// 15,000 frames, takes 1.2 ms on one thread), well above what handing
+/// work to another thread costs.
+const PARALLEL_WORK: usize = 10_000;
+
+/// The threads asked of the workers for `jobs` and `work` frames times
+/// tracks: below [`PARALLEL_WORK`], one per core means one.
+fn threads_for(jobs: usize, work: usize) -> usize {
+    match jobs {
+        0 if work < PARALLEL_WORK => 1,
+        jobs => jobs,
+    }
+}
 
 /// Evaluates, blends, samples and thins every track of `program`.
 pub fn compile(program: &ResolvedProgram, options: &Options) -> Result<Tracks, TracksError> {
@@ -193,13 +204,9 @@ pub fn compile(program: &ResolvedProgram, options: &Options) -> Result<Tracks, T
             info: program.parameters.get(name).copied().unwrap_or_default(),
         })
         .collect();
-    // Below about a millisecond of work, starting threads costs more than
-    // it saves: one thread per core then means one.
-    let work = frames.len().saturating_mul(plans.len());
-    let jobs = match options.jobs {
-        0 if work < PARALLEL_WORK => 1,
-        jobs => jobs,
-    };
+    // Below a fraction of a millisecond of work, starting threads costs
+    // more than it saves: one thread per core then means one.
+    let jobs = threads_for(options.jobs, frames.len().saturating_mul(plans.len()));
     let outputs = Workers::new(jobs.min(plans.len().max(1))).map(&plans, |plan| {
         compile_track(program, plan, &frames, options)
     });
@@ -241,4 +248,18 @@ fn check_sample_count(instants: &[Instants], limit: u64) -> Result<(), TracksErr
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn programs_of_a_millisecond_run_on_every_core() {
+        // The paper's example: two tracks of about 15,000 frames.
+        assert_eq!(threads_for(0, 2 * 15_000), 0);
+        assert_eq!(threads_for(0, 2 * 600), 1);
+        assert_eq!(threads_for(1, 2 * 15_000), 1);
+        assert_eq!(threads_for(3, 10), 3);
+    }
 }
