@@ -18,63 +18,72 @@ use mimic_analysis::Time;
 
 const NANOS_PER_SECOND: u64 = 1_000_000_000;
 
-/// `"00"`, `"01"`, ... `"99"`.
-const DIGIT_PAIRS: &[u8; 200] = b"\
-    0001020304050607080910111213141516171819\
-    2021222324252627282930313233343536373839\
-    4041424344454647484950515253545556575859\
-    6061626364656667686970717273747576777879\
-    8081828384858687888990919293949596979899";
+/// The room [`write_time`] needs: at most 21 bytes of text (a sign, 10
+/// digits of seconds, the point and 9 fraction digits), and the bytes it
+/// may write past them.
+pub const TIME_ROOM: usize = 32;
 
-/// The two digits of `n < 100`.
-fn pair(n: u32) -> [u8; 2] {
-    let i = 2 * n as usize;
-    [DIGIT_PAIRS[i], DIGIT_PAIRS[i + 1]]
+/// The eight decimal digits of `n < 10⁸` as byte values 0–9, the first
+/// digit in the lowest byte, worked out in the lanes of one integer
+/// (`x/100` as `x·10486 >> 20` for `x < 10⁴`, `y/10` as `y·103 >> 10` for
+/// `y < 100`, both exact there).
+fn eight_digits(n: u32) -> u64 {
+    let x = u64::from(n / 10_000) | (u64::from(n % 10_000) << 32);
+    let hundreds = ((x * 10_486) >> 20) & 0x0000_007F_0000_007F;
+    let y = hundreds | ((x - hundreds * 100) << 16);
+    let tens = ((y * 103) >> 10) & 0x000F_000F_000F_000F;
+    tens | ((y - tens * 10) << 8)
 }
+
+/// Byte values 0–9 to ASCII digits.
+const ASCII_ZEROS: u64 = 0x3030_3030_3030_3030;
 
 /// Appends the exact decimal seconds of `t`.
 pub fn push_time(out: &mut Vec<u8>, t: Time) {
+    let mut text = [0u8; TIME_ROOM];
+    let len = write_time(&mut text, t);
+    // A copy of fixed size, shortened again, is cheaper than one of `len`.
+    let keep = out.len() + len;
+    out.extend_from_slice(&text);
+    out.truncate(keep);
+}
+
+/// Writes the exact decimal seconds of `t` at the start of `text` and
+/// returns their length; the bytes after them are left undefined.
+pub fn write_time(text: &mut [u8; TIME_ROOM], t: Time) -> usize {
     let nanos = t.nanos();
-    if nanos < 0 {
-        out.push(b'-');
-    }
+    text[0] = b'-';
+    let mut n = usize::from(nanos < 0);
     let abs = nanos.unsigned_abs();
     let secs = abs / NANOS_PER_SECOND;
-    // Short whole parts digit by digit, long ones by `itoa`.
-    if secs < 100 {
-        let [tens, ones] = pair(secs as u32);
-        if secs >= 10 {
-            out.push(tens);
-        }
-        out.push(ones);
-    } else if secs < 10_000 {
-        let [a, b] = pair(secs as u32 / 100);
-        if secs >= 1000 {
-            out.push(a);
-        }
-        out.push(b);
-        out.extend_from_slice(&pair(secs as u32 % 100));
+    if secs < 100_000_000 {
+        // Eight digits at once, shifted so that the leading zeros fall
+        // off (all but the last); the bytes written past the digits are
+        // overwritten below.
+        let digits = eight_digits(secs as u32);
+        let leading = (digits.trailing_zeros() / 8).min(7);
+        let text8 = (digits + ASCII_ZEROS) >> (8 * leading);
+        text[n..n + 8].copy_from_slice(&text8.to_le_bytes());
+        n += 8 - leading as usize;
     } else {
-        out.extend_from_slice(itoa::Buffer::new().format(secs).as_bytes());
+        let mut buffer = itoa::Buffer::new();
+        let digits = buffer.format(secs).as_bytes();
+        text[n..n + digits.len()].copy_from_slice(digits);
+        n += digits.len();
     }
-    out.push(b'.');
+    text[n] = b'.';
+    n += 1;
     let fraction = (abs % NANOS_PER_SECOND) as u32;
     if fraction == 0 {
-        out.push(b'0');
-        return;
+        text[n] = b'0';
+        return n + 1;
     }
-    // All nine digits in one fixed-size copy, then the trailing zeros
-    // taken off again.
-    let (high, low) = (fraction / 10_000, fraction % 10_000);
-    let mut text = [0u8; 9];
-    text[0] = b'0' + (high / 10_000) as u8;
-    text[1..3].copy_from_slice(&pair(high / 100 % 100));
-    text[3..5].copy_from_slice(&pair(high % 100));
-    text[5..7].copy_from_slice(&pair(low / 100));
-    text[7..9].copy_from_slice(&pair(low % 100));
-    let zeros = text.iter().rev().take_while(|&&d| d == b'0').count();
-    out.extend_from_slice(&text);
-    out.truncate(out.len() - zeros);
+    // All nine digits, and the trailing zeros (of the last eight: the
+    // fraction is not zero) left out of the length.
+    text[n] = b'0' + (fraction / 100_000_000) as u8;
+    let digits = eight_digits(fraction % 100_000_000);
+    text[n + 1..n + 9].copy_from_slice(&(digits + ASCII_ZEROS).to_le_bytes());
+    n + 9 - (digits.leading_zeros() / 8) as usize
 }
 
 /// Appends `v` as `{:?}` writes it.
@@ -141,6 +150,16 @@ mod tests {
         let mut out = Vec::new();
         push_value(&mut out, v);
         String::from_utf8(out).unwrap()
+    }
+
+    #[test]
+    fn eight_digits_are_the_decimal_digits() {
+        let mut n = 0u32;
+        while n < 100_000_000 {
+            let digits = (eight_digits(n) + ASCII_ZEROS).to_le_bytes();
+            assert_eq!(&digits, format!("{n:08}").as_bytes(), "{n}");
+            n += if n % 10_000 < 200 { 1 } else { 997 };
+        }
     }
 
     #[test]

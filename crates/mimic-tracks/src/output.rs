@@ -76,7 +76,7 @@ pub fn write_tracks_on(
                 .collect();
             for window in blocks.chunks(2 * workers.threads()) {
                 let texts = workers.map(window, |&(first, block)| {
-                    let mut text = Vec::with_capacity(block.len() * 24);
+                    let mut text = Vec::with_capacity(block.len() * 40);
                     for (k, &(t, v)) in block.iter().enumerate() {
                         pair(format, name, first + k, t, v, &mut text);
                     }
@@ -132,10 +132,22 @@ fn track_head(format: Format, index: usize, name: &str, out: &mut Vec<u8>) {
 /// Pair number `index` of the track of `name`.
 fn pair(format: Format, name: &str, index: usize, t: Time, v: f64, out: &mut Vec<u8>) {
     match format {
+        Format::Json if index > 0 => {
+            // `, [`, the time and `, ` in one copy of fixed size, shortened
+            // again: most of the bytes of a pair at the cost of one.
+            let mut time = [0u8; number_text::TIME_ROOM];
+            let len = number_text::write_time(&mut time, t);
+            let mut text = [0u8; 3 + number_text::TIME_ROOM + 2];
+            text[..3].copy_from_slice(b", [");
+            text[3..3 + number_text::TIME_ROOM].copy_from_slice(&time);
+            text[3 + len..5 + len].copy_from_slice(b", ");
+            let keep = out.len() + 5 + len;
+            out.extend_from_slice(&text);
+            out.truncate(keep);
+            number_text::push_value(out, v);
+            out.push(b']');
+        }
         Format::Json => {
-            if index > 0 {
-                out.extend_from_slice(b", ");
-            }
             out.push(b'[');
             time_and_value(out, t, b", ", v);
             out.push(b']');
