@@ -49,6 +49,11 @@ impl<'a> Clamp<'a> {
         }
     }
 
+    /// Whether the parameter has no range: [`Clamp::apply`] changes nothing.
+    pub(crate) fn is_unranged(&self) -> bool {
+        self.min.is_none() && self.max.is_none()
+    }
+
     /// How far `v` lies outside the range, and the bound it is clamped to.
     fn excess(&self, v: f64) -> Option<(f64, f64)> {
         excess(self.min, self.max, v)

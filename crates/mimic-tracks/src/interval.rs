@@ -13,6 +13,7 @@
 use mimic_analysis::{AtomicAction, Blend, Curve, Ratio, Shape, Time};
 
 use crate::curve::{Side, evaluate};
+use crate::shapes::{ForShape, ShapeFn, with_shape};
 
 /// One action's contribution on the interval.
 #[derive(Clone, Debug)]
@@ -122,6 +123,137 @@ impl Term<'_> {
                 *min + *range * w
             }
             Term::Direct(action) => evaluate(action, t, Side::At),
+        }
+    }
+}
+
+impl Term<'_> {
+    /// `put(out[k], self.at(times[k]))` for every `k`, with the kind of term
+    /// and its shape chosen once for the run.
+    fn fill(&mut self, times: &[Time], out: &mut [f64], put: impl Fn(&mut f64, f64)) {
+        match self {
+            Term::Level(v) => {
+                for o in out.iter_mut() {
+                    put(o, *v);
+                }
+            }
+            &mut Term::Ramp {
+                shape,
+                x,
+                dy,
+                origin,
+                t0,
+                span,
+            } => with_shape(
+                shape,
+                RampRun {
+                    x,
+                    dy,
+                    origin,
+                    t0,
+                    span,
+                    times,
+                    out,
+                    put,
+                },
+            ),
+            Term::Wave {
+                shape,
+                min,
+                range,
+                start,
+                phase,
+            } => with_shape(
+                *shape,
+                WaveRun {
+                    min: *min,
+                    range: *range,
+                    start: *start,
+                    phase,
+                    times,
+                    out,
+                    put,
+                },
+            ),
+            Term::Direct(action) => {
+                for (o, &t) in out.iter_mut().zip(times) {
+                    put(o, evaluate(action, t, Side::At));
+                }
+            }
+        }
+    }
+}
+
+/// A run of [`Term::Ramp`] values, for [`with_shape`].
+struct RampRun<'r, F> {
+    x: f64,
+    dy: f64,
+    origin: Time,
+    t0: i64,
+    span: f64,
+    times: &'r [Time],
+    out: &'r mut [f64],
+    put: F,
+}
+
+impl<F: Fn(&mut f64, f64)> ForShape for RampRun<'_, F> {
+    type Output = ();
+
+    #[inline]
+    fn run<S: ShapeFn>(self) {
+        let RampRun {
+            x,
+            dy,
+            origin,
+            t0,
+            span,
+            times,
+            out,
+            put,
+        } = self;
+        for (o, &t) in out.iter_mut().zip(times) {
+            // As `Term::at`.
+            let rel = t.saturating_sub(origin).nanos();
+            let u = ((rel - t0) as f64 / span).clamp(0.0, 1.0);
+            put(o, x + dy * S::apply(u));
+        }
+    }
+}
+
+/// A run of [`Term::Wave`] values, for [`with_shape`].
+struct WaveRun<'r, F> {
+    min: f64,
+    range: f64,
+    start: Time,
+    phase: &'r mut Phase,
+    times: &'r [Time],
+    out: &'r mut [f64],
+    put: F,
+}
+
+impl<F: Fn(&mut f64, f64)> ForShape for WaveRun<'_, F> {
+    type Output = ();
+
+    #[inline]
+    fn run<S: ShapeFn>(self) {
+        let WaveRun {
+            min,
+            range,
+            start,
+            phase,
+            times,
+            out,
+            put,
+        } = self;
+        for (o, &t) in out.iter_mut().zip(times) {
+            // As `Term::at`.
+            let p = phase.at(t.saturating_sub(start));
+            let w = if p <= 0.5 {
+                S::apply(2.0 * p)
+            } else {
+                S::apply(2.0 - 2.0 * p)
+            };
+            put(o, min + range * w);
         }
     }
 }
@@ -320,6 +452,57 @@ impl<'a> IntervalBlend<'a> {
                     offsets += term.at(t) - self.rest;
                 }
                 self.rest + offsets
+            }
+        }
+    }
+}
+
+impl<'a> IntervalBlend<'a> {
+    /// Appends to `values` the blended value at each of `times` (increasing,
+    /// inside the interval the blend was made for): [`Self::at`] for each,
+    /// with the same operations in the same order, term by term over runs
+    /// of instants.
+    pub fn fill(
+        &mut self,
+        actions: &'a [AtomicAction],
+        live: &[usize],
+        mut times: &[Time],
+        values: &mut Vec<f64>,
+    ) {
+        while let Some(&first) = times.first() {
+            if first >= self.valid_until {
+                self.rebuild(actions, live, first);
+            }
+            let n = times.partition_point(|&t| t < self.valid_until).max(1);
+            let (run, later) = times.split_at(n);
+            times = later;
+            let from = values.len();
+            let rest = self.rest;
+            if self.terms.is_empty() {
+                values.resize(from + n, rest);
+                continue;
+            }
+            values.resize(from + n, 0.0);
+            let out = &mut values[from..];
+            match self.mode {
+                Mode::Overwrite => self.terms[0].fill(run, out, |o, v| *o = v),
+                Mode::Average => {
+                    for term in &mut self.terms {
+                        term.fill(run, out, |o, v| *o += v);
+                    }
+                    let count = self.terms.len() as f64;
+                    for o in out.iter_mut() {
+                        *o /= count;
+                    }
+                }
+                Mode::Add => {
+                    for term in &mut self.terms {
+                        term.fill(run, out, |o, v| *o += v - rest);
+                    }
+                    for o in out.iter_mut() {
+                        *o += rest;
+                    }
+                }
             }
         }
     }

@@ -20,6 +20,7 @@ mod blend;
 mod clamp;
 mod interval;
 mod parallel;
+mod shapes;
 mod track;
 
 use std::collections::BTreeMap;

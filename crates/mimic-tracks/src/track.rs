@@ -62,6 +62,9 @@ pub(crate) fn compile_track(
         ids: &plan.ids,
     };
     let mut blend = IntervalBlend::new(info.rest);
+    // The instants of one interval (frames and half periods merged) and
+    // their values.
+    let (mut merged, mut values) = (Vec::new(), Vec::new());
     let (mut f, mut w) = (0, 0);
     // The last frame of a skipped linear stretch, kept only if the
     // breakpoint that ends the stretch will not show its end.
@@ -117,27 +120,15 @@ pub(crate) fn compile_track(
             };
             continue;
         }
-        let (mut fi, mut wi) = (0, 0);
-        loop {
-            let t = match (inner_frames.get(fi), inner_waves.get(wi)) {
-                (Some(&a), Some(&b)) => {
-                    fi += usize::from(a <= b);
-                    wi += usize::from(b <= a);
-                    a.min(b)
-                }
-                (Some(&t), None) => {
-                    fi += 1;
-                    t
-                }
-                (None, Some(&t)) => {
-                    wi += 1;
-                    t
-                }
-                (None, None) => break,
-            };
-            let value = blend.at(all, live, t);
-            out.push_inner(t, value)?;
-        }
+        let instants = if inner_waves.is_empty() {
+            inner_frames
+        } else {
+            merge(inner_frames, inner_waves, &mut merged);
+            &merged[..]
+        };
+        values.clear();
+        blend.fill(all, live, instants, &mut values);
+        out.push_run(instants, &values)?;
     }
     let mut clamped = Vec::new();
     out.clamp
@@ -154,6 +145,31 @@ pub(crate) fn compile_track(
 pub(crate) fn hides_left_limit(value: f64, left: f64, tolerance: f64) -> bool {
     let jump = (value - left).abs();
     jump > 0.0 && jump <= tolerance.max(0.0)
+}
+
+/// The sorted `frames` and `waves` in one sorted list, each instant once.
+fn merge(frames: &[Time], waves: &[Time], merged: &mut Vec<Time>) {
+    merged.clear();
+    let (mut fi, mut wi) = (0, 0);
+    loop {
+        let t = match (frames.get(fi), waves.get(wi)) {
+            (Some(&a), Some(&b)) => {
+                fi += usize::from(a <= b);
+                wi += usize::from(b <= a);
+                a.min(b)
+            }
+            (Some(&t), None) => {
+                fi += 1;
+                t
+            }
+            (None, Some(&t)) => {
+                wi += 1;
+                t
+            }
+            (None, None) => break,
+        };
+        merged.push(t);
+    }
 }
 
 /// How many of the sorted `instants` come before `end`, found by galloping
@@ -201,6 +217,31 @@ impl Samples<'_> {
             value: value + 0.0,
             fixed: false,
         });
+        Ok(())
+    }
+
+    /// [`Self::push_inner`] for each of `times` with its value.
+    fn push_run(&mut self, times: &[Time], values: &[f64]) -> Result<(), TracksError> {
+        if !self.clamp.is_unranged() {
+            for (&t, &value) in times.iter().zip(values) {
+                self.push_inner(t, value)?;
+            }
+            return Ok(());
+        }
+        self.samples.reserve(times.len());
+        for (&t, &value) in times.iter().zip(values) {
+            if !value.is_finite() {
+                return Err(TracksError::NotFinite {
+                    parameter: self.name.clone(),
+                    time: t,
+                });
+            }
+            self.samples.push(Sample {
+                time: t,
+                value: value + 0.0,
+                fixed: false,
+            });
+        }
         Ok(())
     }
 
