@@ -219,9 +219,10 @@ pub fn random_program(seed: u64) -> String {
     }
     g.text += "main ";
     if g.rng.chance(20) {
-        let _ = write!(g.text, "<left={}> ", g.rng.decimal(-1.0, 2.0));
+        let _ = write!(g.text, "<left={}> ", g.rng.decimal(-0.5, 2.0));
     }
-    // A final fixed fade keeps the program longer than 0 s.
+    // The first fixed fade keeps the program longer than 0 s: main's
+    // `left` is above -1 s (-0.5 written with no fraction digit is -0).
     g.text += "{\n  jaw <hold=1,value=0.1>;\n  ";
     g.group(0, 1);
     g.text += "}\n";
