@@ -35,7 +35,7 @@ fn long_tracks_on_a_terminal_are_replaced_by_a_note() {
     let (shown, status) = on_terminal("compile examples/paper-table2.mimic");
     assert_eq!(status, 0, "{shown}");
     expect_test::expect![[r#"
-        note: the tracks are 624 KB of JSON (624406 bytes), more than a terminal shows; nothing was printed
+        note: the tracks are 624 KB of JSON (623657 bytes), more than a terminal shows; nothing was printed
           = help: write them to a file: mimic compile examples/paper-table2.mimic -o paper-table2.json
           = help: or page through them: mimic compile examples/paper-table2.mimic | less
     "#]]
@@ -90,7 +90,7 @@ fn a_pipe_gets_long_tracks_and_no_note() {
         "{}",
         String::from_utf8_lossy(&piped.stderr)
     );
-    assert_eq!(piped.stdout.len(), 624_406);
+    assert_eq!(piped.stdout.len(), 623_657);
     assert!(piped.stdout.starts_with(br#"{"duration": 262.0"#));
 }
 
@@ -104,5 +104,5 @@ fn an_output_file_on_a_terminal_is_written_as_usual() {
     ));
     assert_eq!(status, 0, "{shown}");
     assert_eq!(shown, "");
-    assert_eq!(std::fs::metadata(&out).expect("written").len(), 624_406);
+    assert_eq!(std::fs::metadata(&out).expect("written").len(), 623_657);
 }

@@ -13,7 +13,8 @@
 use mimic_analysis::{AtomicAction, Blend, Curve, Ratio, Shape, Time};
 
 use crate::curve::{Side, evaluate};
-use crate::shapes::{ForShape, ShapeFn, with_shape};
+use crate::runs::{RampRun, WaveRun};
+use crate::shapes::with_shape;
 
 /// One action's contribution on the interval.
 #[derive(Clone, Debug)]
@@ -184,80 +185,6 @@ impl Term<'_> {
     }
 }
 
-/// A run of [`Term::Ramp`] values, for [`with_shape`].
-struct RampRun<'r, F> {
-    x: f64,
-    dy: f64,
-    origin: Time,
-    t0: i64,
-    span: f64,
-    times: &'r [Time],
-    out: &'r mut [f64],
-    put: F,
-}
-
-impl<F: Fn(&mut f64, f64)> ForShape for RampRun<'_, F> {
-    type Output = ();
-
-    #[inline]
-    fn run<S: ShapeFn>(self) {
-        let RampRun {
-            x,
-            dy,
-            origin,
-            t0,
-            span,
-            times,
-            out,
-            put,
-        } = self;
-        for (o, &t) in out.iter_mut().zip(times) {
-            // As `Term::at`.
-            let rel = t.saturating_sub(origin).nanos();
-            let u = ((rel - t0) as f64 / span).clamp(0.0, 1.0);
-            put(o, x + dy * S::apply(u));
-        }
-    }
-}
-
-/// A run of [`Term::Wave`] values, for [`with_shape`].
-struct WaveRun<'r, F> {
-    min: f64,
-    range: f64,
-    start: Time,
-    phase: &'r mut Phase,
-    times: &'r [Time],
-    out: &'r mut [f64],
-    put: F,
-}
-
-impl<F: Fn(&mut f64, f64)> ForShape for WaveRun<'_, F> {
-    type Output = ();
-
-    #[inline]
-    fn run<S: ShapeFn>(self) {
-        let WaveRun {
-            min,
-            range,
-            start,
-            phase,
-            times,
-            out,
-            put,
-        } = self;
-        for (o, &t) in out.iter_mut().zip(times) {
-            // As `Term::at`.
-            let p = phase.at(t.saturating_sub(start));
-            let w = if p <= 0.5 {
-                S::apply(2.0 * p)
-            } else {
-                S::apply(2.0 - 2.0 * p)
-            };
-            put(o, min + range * w);
-        }
-    }
-}
-
 /// The keyframe segment of `action` at `t` (side `At`), as
 /// `curve::evaluate` finds it, and the instant at which the next key
 /// takes over.
@@ -303,7 +230,7 @@ fn keyframe_term<'a>(
 /// adds `Δτ·num`, which usually needs one comparison instead of a
 /// division. The result equals [`Ratio::phase`] to the bit.
 #[derive(Clone, Debug)]
-struct Phase {
+pub(crate) struct Phase {
     frequency: Ratio,
     /// `num` and `den·10⁹` when both fit comfortably in 64 bits.
     exact: Option<(i64, i64)>,
@@ -312,7 +239,21 @@ struct Phase {
 }
 
 impl Phase {
-    fn new(frequency: Ratio) -> Phase {
+    /// The phase `frac(f·Δτ)` that `Δτ` nanoseconds add, from the exact
+    /// remainder (a division), when the phase is exact.
+    pub(crate) fn step(&self, dtau: i64) -> Option<f64> {
+        let (num, divisor) = self.exact?;
+        let rem = dtau.checked_mul(num)?.rem_euclid(divisor);
+        Some(rem as f64 / divisor as f64)
+    }
+
+    /// Whether the phase is carried exactly (and [`Phase::step`] answers).
+    pub(crate) fn is_exact(&self) -> bool {
+        self.exact.is_some()
+    }
+
+    /// The phase of a wave of `frequency`.
+    pub(crate) fn new(frequency: Ratio) -> Phase {
         let exact = match frequency {
             Ratio::Exact { num, den } => i64::try_from(num)
                 .ok()
@@ -328,7 +269,8 @@ impl Phase {
         }
     }
 
-    fn at(&mut self, tau: Time) -> f64 {
+    /// The phase at `tau`.
+    pub(crate) fn at(&mut self, tau: Time) -> f64 {
         let Some((num, divisor)) = self.exact else {
             return self.frequency.phase(tau);
         };

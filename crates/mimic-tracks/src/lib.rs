@@ -20,6 +20,7 @@ mod blend;
 mod clamp;
 mod interval;
 mod parallel;
+mod runs;
 mod shapes;
 mod track;
 

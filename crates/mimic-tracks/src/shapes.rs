@@ -7,6 +7,8 @@ use mimic_analysis::Shape;
 
 /// One shape's `f(u)`.
 pub(crate) trait ShapeFn {
+    /// The shape.
+    const SHAPE: Shape;
     /// `f(u)` for `u` in `[0, 1]`, as [`Shape::apply`] computes it.
     fn apply(u: f64) -> f64;
 }
@@ -21,6 +23,8 @@ pub(crate) struct Log;
 pub(crate) struct Exp;
 
 impl ShapeFn for Linear {
+    const SHAPE: Shape = Shape::Linear;
+
     #[inline(always)]
     fn apply(u: f64) -> f64 {
         u
@@ -28,6 +32,8 @@ impl ShapeFn for Linear {
 }
 
 impl ShapeFn for Sin {
+    const SHAPE: Shape = Shape::Sin;
+
     #[inline(always)]
     fn apply(u: f64) -> f64 {
         (1.0 - (std::f64::consts::PI * u).cos()) / 2.0
@@ -35,6 +41,8 @@ impl ShapeFn for Sin {
 }
 
 impl ShapeFn for Log {
+    const SHAPE: Shape = Shape::Log;
+
     #[inline(always)]
     fn apply(u: f64) -> f64 {
         (1.0 + 9.0 * u).log10()
@@ -42,6 +50,8 @@ impl ShapeFn for Log {
 }
 
 impl ShapeFn for Exp {
+    const SHAPE: Shape = Shape::Exp;
+
     #[inline(always)]
     fn apply(u: f64) -> f64 {
         (10f64.powf(u) - 1.0) / 9.0

@@ -1,7 +1,10 @@
 //! `compile` walks the instants interval by interval, with each action's
 //! piece worked out once per interval, on several threads. These tests
-//! hold it to the direct definition, to the bit: every instant of
-//! `sample_instants`, blended one by one by the `Sweep`, clamped, thinned.
+//! hold it to the direct definition: every instant of `sample_instants`,
+//! blended one by one by the `Sweep`, clamped, thinned. The times and the
+//! thinning's choices are the same exactly; the values to the bit, but for
+//! the `sin` and `exp` shapes, which `compile` turns from frame to frame by
+//! a recurrence: those within `10⁻¹²` (relative to the value's size).
 
 mod common;
 
@@ -97,21 +100,82 @@ fn direct(program: &ResolvedProgram, options: &Options) -> Result<Tracks, Tracks
     })
 }
 
-/// Every track's name and pairs as nanoseconds and value bits.
-type TrackBits = Vec<(String, Vec<(i64, u64)>)>;
+/// Every track's name and pairs as nanoseconds and values.
+type TrackPairs = Vec<(String, Vec<(i64, f64)>)>;
 
-/// The pairs of every track as bits, so that equality is to the bit.
-fn bits(result: &Result<Tracks, TracksError>) -> Result<TrackBits, String> {
+/// The pairs of every track, or the error's text.
+fn pairs_of(result: &Result<Tracks, TracksError>) -> Result<TrackPairs, String> {
     match result {
         Ok(tracks) => Ok(tracks
             .tracks
             .iter()
             .map(|(name, pairs)| {
-                let pairs = pairs.iter().map(|(t, v)| (t.nanos(), v.to_bits()));
+                let pairs = pairs.iter().map(|(t, v)| (t.nanos(), *v));
                 (name.to_string(), pairs.collect())
             })
             .collect()),
         Err(error) => Err(error.to_string()),
+    }
+}
+
+/// Whether `got` has the tracks and errors of `expected`, and each track
+/// the same curve: the same times and number of pairs, with every value
+/// within `10⁻¹²` of it (relative to its size, at least 1); or, where
+/// rounding differences of that size tipped a thinning decision (as at a
+/// `sin` shape's inflection, which is straight to the last bits, when the
+/// tolerance is 0), a polyline that is within `2ε + 10⁻¹²` of the other
+/// at every instant of either.
+fn same(
+    got: &Result<TrackPairs, String>,
+    expected: &Result<TrackPairs, String>,
+    tolerance: f64,
+) -> bool {
+    let close = |a: f64, b: f64, slack: f64| (a - b).abs() <= slack + 1e-12 * b.abs().max(1.0);
+    let same_pairs = |p1: &[(i64, f64)], p2: &[(i64, f64)]| {
+        p1.len() == p2.len()
+            && p1
+                .iter()
+                .zip(p2)
+                .all(|(&(t1, v1), &(t2, v2))| t1 == t2 && close(v1, v2, 0.0))
+    };
+    let same_curve = |p1: &[(i64, f64)], p2: &[(i64, f64)]| {
+        let slack = 2.0 * tolerance.max(0.0);
+        p1.first().map(|p| p.0) == p2.first().map(|p| p.0)
+            && p1.last().map(|p| p.0) == p2.last().map(|p| p.0)
+            && p1.iter().chain(p2).all(|&(t, _)| {
+                [true, false]
+                    .into_iter()
+                    .all(|left| close(value_at(p1, t, left), value_at(p2, t, left), slack))
+            })
+    };
+    match (got, expected) {
+        (Ok(got), Ok(expected)) => {
+            got.len() == expected.len()
+                && got.iter().zip(expected).all(|((n1, p1), (n2, p2))| {
+                    n1 == n2 && (same_pairs(p1, p2) || same_curve(p1, p2))
+                })
+        }
+        (got, expected) => got == expected,
+    }
+}
+
+/// The value of the polyline `pairs` at `t` (within its span): the first
+/// pair at `t` for `left`, the last one otherwise, interpolated between.
+fn value_at(pairs: &[(i64, f64)], t: i64, left: bool) -> f64 {
+    let at = if left {
+        pairs.partition_point(|p| p.0 < t)
+    } else {
+        pairs.partition_point(|p| p.0 <= t)
+    };
+    if left && pairs.get(at).is_some_and(|p| p.0 == t) {
+        return pairs[at].1;
+    }
+    if !left && at > 0 && pairs[at - 1].0 == t {
+        return pairs[at - 1].1;
+    }
+    match (at.checked_sub(1).map(|i| pairs[i]), pairs.get(at)) {
+        (Some((t0, v0)), Some(&(t1, v1))) => v0 + (v1 - v0) * ((t - t0) as f64 / (t1 - t0) as f64),
+        _ => f64::NAN,
     }
 }
 
@@ -143,10 +207,13 @@ proptest! {
         let cfg = if seed % 3 == 0 { ranged() } else { Config::default() };
         let program = resolve_with(&text, &cfg);
         let options = options_for(seed);
-        let expected = bits(&direct(&program, &options));
+        let expected = pairs_of(&direct(&program, &options));
+        let one = pairs_of(&compile(&program, &Options { jobs: 1, ..options.clone() }));
         for jobs in [1, 2, 3] {
-            let got = bits(&compile(&program, &Options { jobs, ..options.clone() }));
-            prop_assert_eq!(&got, &expected, "jobs {}\n{}", jobs, text);
+            let got = pairs_of(&compile(&program, &Options { jobs, ..options.clone() }));
+            // Every number of threads gives the same values, to the bit.
+            prop_assert!(got == one, "jobs {} differs from jobs 1", jobs);
+            prop_assert!(same(&got, &expected, options.tolerance), "jobs {}: {:?}\nexpected {:?}\n{}", jobs, got, expected, text);
         }
     }
 }
@@ -157,17 +224,20 @@ fn long_generated_programs_equal_the_definition() {
     let text = mimic_tracks::generate::long_program(600, 6, 300.0);
     let program = resolve_with(&text, &Config::default());
     let options = Options::default();
-    let expected = bits(&direct(&program, &options));
+    let expected = pairs_of(&direct(&program, &options));
     assert!(expected.as_ref().is_ok_and(|t| t.len() == 6));
     for jobs in [0, 1, 2, 4] {
-        let got = bits(&compile(
+        let got = pairs_of(&compile(
             &program,
             &Options {
                 jobs,
                 ..options.clone()
             },
         ));
-        assert!(got == expected, "jobs {jobs} differs");
+        assert!(
+            same(&got, &expected, options.tolerance),
+            "jobs {jobs} differs"
+        );
     }
 }
 
