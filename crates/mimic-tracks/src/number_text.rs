@@ -51,15 +51,57 @@ pub fn push_time(out: &mut Vec<u8>, t: Time) {
 /// Writes the exact decimal seconds of `t` at the start of `text` and
 /// returns their length; the bytes after them are left undefined.
 pub fn write_time(text: &mut [u8; TIME_ROOM], t: Time) -> usize {
-    let nanos = t.nanos();
+    TimeWriter::default().write(text, t)
+}
+
+/// Writes times one after another, keeping the text of the last whole
+/// seconds (the sign, the digits and the point): the times of a track
+/// share them 60 at a time at 60 fps.
+#[derive(Clone, Debug, Default)]
+pub struct TimeWriter {
+    /// The sign and whole seconds whose text `head` holds.
+    key: Option<(bool, u64)>,
+    head: [u8; 16],
+    head_len: usize,
+}
+
+impl TimeWriter {
+    /// [`write_time`], with the whole seconds' text kept from the last
+    /// time when they are the same.
+    pub fn write(&mut self, text: &mut [u8; TIME_ROOM], t: Time) -> usize {
+        let nanos = t.nanos();
+        let abs = nanos.unsigned_abs();
+        let secs = abs / NANOS_PER_SECOND;
+        let key = (nanos < 0, secs);
+        if self.key != Some(key) {
+            self.key = Some(key);
+            self.head_len = whole_seconds(&mut self.head, key);
+        }
+        text[..16].copy_from_slice(&self.head);
+        let n = self.head_len;
+        let fraction = (abs % NANOS_PER_SECOND) as u32;
+        if fraction == 0 {
+            text[n] = b'0';
+            return n + 1;
+        }
+        // All nine digits, and the trailing zeros (of the last eight: the
+        // fraction is not zero) left out of the length.
+        text[n] = b'0' + (fraction / 100_000_000) as u8;
+        let digits = eight_digits(fraction % 100_000_000);
+        text[n + 1..n + 9].copy_from_slice(&(digits + ASCII_ZEROS).to_le_bytes());
+        n + 9 - (digits.leading_zeros() / 8) as usize
+    }
+}
+
+/// Writes the sign (when `negative`), the digits of `secs` and the point
+/// (at most 12 bytes) at the start of `text` and returns their length.
+fn whole_seconds(text: &mut [u8; 16], (negative, secs): (bool, u64)) -> usize {
     text[0] = b'-';
-    let mut n = usize::from(nanos < 0);
-    let abs = nanos.unsigned_abs();
-    let secs = abs / NANOS_PER_SECOND;
+    let mut n = usize::from(negative);
     if secs < 100_000_000 {
         // Eight digits at once, shifted so that the leading zeros fall
         // off (all but the last); the bytes written past the digits are
-        // overwritten below.
+        // overwritten by the point and the fraction.
         let digits = eight_digits(secs as u32);
         let leading = (digits.trailing_zeros() / 8).min(7);
         let text8 = (digits + ASCII_ZEROS) >> (8 * leading);
@@ -72,18 +114,7 @@ pub fn write_time(text: &mut [u8; TIME_ROOM], t: Time) -> usize {
         n += digits.len();
     }
     text[n] = b'.';
-    n += 1;
-    let fraction = (abs % NANOS_PER_SECOND) as u32;
-    if fraction == 0 {
-        text[n] = b'0';
-        return n + 1;
-    }
-    // All nine digits, and the trailing zeros (of the last eight: the
-    // fraction is not zero) left out of the length.
-    text[n] = b'0' + (fraction / 100_000_000) as u8;
-    let digits = eight_digits(fraction % 100_000_000);
-    text[n + 1..n + 9].copy_from_slice(&(digits + ASCII_ZEROS).to_le_bytes());
-    n + 9 - (digits.leading_zeros() / 8) as usize
+    n + 1
 }
 
 /// Appends `v` as `{:?}` writes it.
@@ -159,6 +190,31 @@ mod tests {
             let digits = (eight_digits(n) + ASCII_ZEROS).to_le_bytes();
             assert_eq!(&digits, format!("{n:08}").as_bytes(), "{n}");
             n += if n % 10_000 < 200 { 1 } else { 997 };
+        }
+    }
+
+    #[test]
+    fn a_time_writer_writes_each_time_as_time_displays_it() {
+        // Runs of times sharing their whole seconds, the sign changing,
+        // and jumps back, through one writer.
+        let mut writer = TimeWriter::default();
+        let mut text = [0u8; TIME_ROOM];
+        let frames = (-130..400).map(|k| k * 16_666_667 - 1_000_000_000);
+        let jumps = [
+            5_000_000_000,
+            -2,
+            0,
+            7,
+            100_000_000_000_000_000,
+            7,
+            i64::MIN,
+        ];
+        for nanos in frames.chain(jumps) {
+            let len = writer.write(&mut text, Time::from_nanos(nanos));
+            assert_eq!(
+                std::str::from_utf8(&text[..len]).unwrap(),
+                Time::from_nanos(nanos).to_string()
+            );
         }
     }
 

@@ -8,6 +8,7 @@ use std::io::{self, Write};
 
 use mimic_analysis::{ResolvedProgram, Time, TimelineEntry};
 
+use crate::number_text::TimeWriter;
 use crate::parallel::Workers;
 use crate::{Tracks, number_text};
 
@@ -60,12 +61,13 @@ pub fn write_tracks_on(
 ) -> io::Result<()> {
     let workers = Workers::new(jobs);
     let mut out = Chunks::new(out);
+    let mut times = TimeWriter::default();
     head(format, tracks, &mut out.buffer);
     for (i, (name, pairs)) in tracks.tracks.iter().enumerate() {
         track_head(format, i, name, &mut out.buffer);
         if workers.threads() <= 1 || pairs.len() <= BLOCK {
             for (j, &(t, v)) in pairs.iter().enumerate() {
-                pair(format, name, j, t, v, &mut out.buffer);
+                pair(format, name, j, (t, v), &mut times, &mut out.buffer);
                 out.pass()?;
             }
         } else {
@@ -77,8 +79,9 @@ pub fn write_tracks_on(
             for window in blocks.chunks(2 * workers.threads()) {
                 let texts = workers.map(window, |&(first, block)| {
                     let mut text = Vec::with_capacity(block.len() * 40);
-                    for (k, &(t, v)) in block.iter().enumerate() {
-                        pair(format, name, first + k, t, v, &mut text);
+                    let mut times = TimeWriter::default();
+                    for (k, &pair_k) in block.iter().enumerate() {
+                        pair(format, name, first + k, pair_k, &mut times, &mut text);
                     }
                     text
                 });
@@ -130,13 +133,20 @@ fn track_head(format: Format, index: usize, name: &str, out: &mut Vec<u8>) {
 }
 
 /// Pair number `index` of the track of `name`.
-fn pair(format: Format, name: &str, index: usize, t: Time, v: f64, out: &mut Vec<u8>) {
+fn pair(
+    format: Format,
+    name: &str,
+    index: usize,
+    (t, v): (Time, f64),
+    times: &mut TimeWriter,
+    out: &mut Vec<u8>,
+) {
     match format {
         Format::Json if index > 0 => {
             // `, [`, the time and `, ` in one copy of fixed size, shortened
             // again: most of the bytes of a pair at the cost of one.
             let mut time = [0u8; number_text::TIME_ROOM];
-            let len = number_text::write_time(&mut time, t);
+            let len = times.write(&mut time, t);
             let mut text = [0u8; 3 + number_text::TIME_ROOM + 2];
             text[..3].copy_from_slice(b", [");
             text[3..3 + number_text::TIME_ROOM].copy_from_slice(&time);
@@ -149,25 +159,29 @@ fn pair(format: Format, name: &str, index: usize, t: Time, v: f64, out: &mut Vec
         }
         Format::Json => {
             out.push(b'[');
-            time_and_value(out, t, b", ", v);
+            time_and_value(out, times, t, b", ", v);
             out.push(b']');
         }
         Format::Csv => {
             out.extend_from_slice(name.as_bytes());
             out.push(b',');
-            time_and_value(out, t, b",", v);
+            time_and_value(out, times, t, b",", v);
             out.push(b'\n');
         }
         Format::Text => {
-            time_and_value(out, t, b" ", v);
+            time_and_value(out, times, t, b" ", v);
             out.push(b'\n');
         }
     }
 }
 
 /// `t`, `separator`, `v`.
-fn time_and_value(out: &mut Vec<u8>, t: Time, separator: &[u8], v: f64) {
-    number_text::push_time(out, t);
+fn time_and_value(out: &mut Vec<u8>, times: &mut TimeWriter, t: Time, separator: &[u8], v: f64) {
+    let mut time = [0u8; number_text::TIME_ROOM];
+    let len = times.write(&mut time, t);
+    let keep = out.len() + len;
+    out.extend_from_slice(&time);
+    out.truncate(keep);
     out.extend_from_slice(separator);
     number_text::push_value(out, v);
 }
