@@ -270,6 +270,7 @@ impl Phase {
     }
 
     /// The phase at `tau`.
+    #[inline]
     pub(crate) fn at(&mut self, tau: Time) -> f64 {
         let Some((num, divisor)) = self.exact else {
             return self.frequency.phase(tau);

@@ -119,13 +119,49 @@ fn whole_seconds(text: &mut [u8; 16], (negative, secs): (bool, u64)) -> usize {
 
 /// Appends `v` as `{:?}` writes it.
 pub fn push_value(out: &mut Vec<u8>, v: f64) {
-    let abs = v.abs();
-    if ((1e-4..1e16).contains(&abs) && !may_tie(abs)) || v == 0.0 {
+    if is_fast(v) {
         out.extend_from_slice(zmij::Buffer::new().format_finite(v).as_bytes());
     } else {
         // Writing into a `Vec` cannot fail.
         let _ = write!(out, "{v:?}");
     }
+}
+
+/// The room [`write_value`] needs: the longest text it writes (23 bytes,
+/// as in `-0.00012345678901234567`) and the bytes it may write past it.
+pub const VALUE_ROOM: usize = 32;
+
+/// Writes `v` as `{:?}` writes it at the start of `text` and returns the
+/// length, for the values that `zmij` writes the same way (nearly all a
+/// track holds); `None` for the others, which [`push_value`] writes. The
+/// bytes after the text are left undefined.
+pub fn write_value(text: &mut [u8; VALUE_ROOM], v: f64) -> Option<usize> {
+    if !is_fast(v) {
+        return None;
+    }
+    let mut buffer = zmij::Buffer::new();
+    let digits = buffer.format_finite(v).as_bytes();
+    let n = digits.len();
+    // Two copies of a fixed size that overlap in the middle instead of
+    // one of `n` bytes (a call).
+    if (16..=VALUE_ROOM).contains(&n) {
+        text[..16].copy_from_slice(&digits[..16]);
+        text[n - 16..n].copy_from_slice(&digits[n - 16..]);
+    } else if (8..16).contains(&n) {
+        text[..8].copy_from_slice(&digits[..8]);
+        text[n - 8..n].copy_from_slice(&digits[n - 8..]);
+    } else {
+        text.get_mut(..n)?.copy_from_slice(digits);
+    }
+    Some(n)
+}
+
+/// Whether `zmij` writes `v` as `{:?}` does: without an exponent and where
+/// no tie between two shortest candidates is possible.
+#[inline]
+fn is_fast(v: f64) -> bool {
+    let abs = v.abs();
+    ((1e-4..1e16).contains(&abs) && !may_tie(abs)) || v == 0.0
 }
 
 /// Whether the exact value of the positive finite `v` could lie halfway
@@ -180,6 +216,10 @@ mod tests {
     fn value_text(v: f64) -> String {
         let mut out = Vec::new();
         push_value(&mut out, v);
+        let mut text = [0u8; VALUE_ROOM];
+        if let Some(n) = write_value(&mut text, v) {
+            assert_eq!(&text[..n], &out[..], "{v:?}");
+        }
         String::from_utf8(out).unwrap()
     }
 

@@ -143,19 +143,28 @@ fn pair(
 ) {
     match format {
         Format::Json if index > 0 => {
-            // `, [`, the time and `, ` in one copy of fixed size, shortened
-            // again: most of the bytes of a pair at the cost of one.
+            // `, [`, the time, `, `, the value and `]` in one copy of fixed
+            // size, shortened again: most of the bytes of a pair at the
+            // cost of one.
+            let mut value = [0u8; number_text::VALUE_ROOM];
+            let Some(value_len) = number_text::write_value(&mut value, v) else {
+                out.extend_from_slice(b", [");
+                time_and_value(out, times, t, b", ", v);
+                out.push(b']');
+                return;
+            };
             let mut time = [0u8; number_text::TIME_ROOM];
             let len = times.write(&mut time, t);
-            let mut text = [0u8; 3 + number_text::TIME_ROOM + 2];
+            let mut text = [0u8; 3 + number_text::TIME_ROOM + 2 + number_text::VALUE_ROOM];
             text[..3].copy_from_slice(b", [");
             text[3..3 + number_text::TIME_ROOM].copy_from_slice(&time);
             text[3 + len..5 + len].copy_from_slice(b", ");
-            let keep = out.len() + 5 + len;
+            let at = 5 + len;
+            text[at..at + number_text::VALUE_ROOM].copy_from_slice(&value);
+            text[at + value_len] = b']';
+            let keep = out.len() + at + value_len + 1;
             out.extend_from_slice(&text);
             out.truncate(keep);
-            number_text::push_value(out, v);
-            out.push(b']');
         }
         Format::Json => {
             out.push(b'[');
