@@ -68,6 +68,7 @@ pub struct TimeWriter {
 impl TimeWriter {
     /// [`write_time`], with the whole seconds' text kept from the last
     /// time when they are the same.
+    #[inline]
     pub fn write(&mut self, text: &mut [u8; TIME_ROOM], t: Time) -> usize {
         let nanos = t.nanos();
         let abs = nanos.unsigned_abs();

@@ -228,20 +228,19 @@ impl Samples<'_> {
             }
             return Ok(());
         }
-        self.samples.reserve(times.len());
-        for (&t, &value) in times.iter().zip(values) {
-            if !value.is_finite() {
-                return Err(TracksError::NotFinite {
-                    parameter: self.name.clone(),
-                    time: t,
-                });
-            }
-            self.samples.push(Sample {
-                time: t,
-                value: value + 0.0,
-                fixed: false,
+        if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+            return Err(TracksError::NotFinite {
+                parameter: self.name.clone(),
+                time: times.get(k).copied().unwrap_or(Time::ZERO),
             });
         }
+        // One reservation and a loop without checks: the length is known.
+        self.samples
+            .extend(times.iter().zip(values).map(|(&time, &value)| Sample {
+                time,
+                value: value + 0.0,
+                fixed: false,
+            }));
         Ok(())
     }
 
