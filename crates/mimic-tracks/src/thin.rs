@@ -32,14 +32,89 @@ pub fn thin(samples: &[Sample], tolerance: f64) -> Vec<(Time, f64)> {
         return out;
     };
     out.push((first.time, first.value));
+    // `stops_at_next` needs a tolerance that is a number, at least 0.
+    let shortcut = tolerance >= 0.0;
     let mut anchor = 0;
     while anchor + 1 < samples.len() {
+        if shortcut {
+            // The anchors whose segment surely ends at the next sample, one
+            // after another (each window: the anchor and the next two).
+            for window in samples[anchor..].windows(3) {
+                let [a, s1, s2] = window else { break };
+                if !stops_between(a, s1, s2, tolerance) {
+                    break;
+                }
+                out.push((s1.time, s1.value));
+                anchor += 1;
+            }
+            if anchor + 1 >= samples.len() {
+                break;
+            }
+        }
         let end = farthest_reach(samples, anchor, tolerance);
         out.push((samples[end].time, samples[end].value));
         anchor = end;
     }
     out.shrink_to_fit();
     out
+}
+
+/// [`stops_between`] for the anchor at `anchor`, any tolerance: whether
+/// [`farthest_reach`] from it surely returns the next sample.
+#[cfg(test)]
+fn stops_at_next(samples: &[Sample], anchor: usize, tolerance: f64) -> bool {
+    let (Some(a), Some(s1), Some(s2)) = (
+        samples.get(anchor),
+        samples.get(anchor + 1),
+        samples.get(anchor + 2),
+    ) else {
+        return false;
+    };
+    tolerance >= 0.0 && stops_between(a, s1, s2, tolerance)
+}
+
+/// Whether [`farthest_reach`] from the anchor `a` surely returns the next
+/// sample `s1`, shown without its divisions: on a curved track, where
+/// every sample is kept, this is the answer at almost every anchor.
+///
+/// With the next two samples `s1` and `s2` (neither fixed) and a tolerance
+/// `ε ≥ 0`, `farthest_reach` stops at `s1` exactly when the cone after `s2`
+/// is empty, that is when the lower bound of `s2` exceeds the upper bound
+/// of `s1` or the upper bound of `s2` is below the lower bound of `s1`
+/// (each sample's bounds enclose its own slope, as rounding is monotone,
+/// so `s2` is then outside the cone of `s1` as well). The bounds are
+/// quotients `n/d` with the same numerators `n` as there; `n₂/d₂ > n₁/d₁`
+/// is tested as `n₂·d₁ > n₁·d₂`, and only when the products differ by far
+/// more than their rounding (a relative `10⁻¹²` against at most `2⁻⁵²`), so
+/// the rounded quotients are ordered the same way. Anything closer, and
+/// any infinity, NaN or tiny product, answers `false`: the caller then
+/// takes the exact path.
+#[inline]
+fn stops_between(a: &Sample, s1: &Sample, s2: &Sample, tolerance: f64) -> bool {
+    if s1.fixed || s2.fixed || s1.time <= a.time || s2.time <= s1.time {
+        return false;
+    }
+    let d1 = (s1.time.nanos() - a.time.nanos()) as f64;
+    let d2 = (s2.time.nanos() - a.time.nanos()) as f64;
+    // The numerators exactly as `farthest_reach` rounds them.
+    let (below1, above1) = (
+        s1.value - tolerance - a.value,
+        s1.value + tolerance - a.value,
+    );
+    let (below2, above2) = (
+        s2.value - tolerance - a.value,
+        s2.value + tolerance - a.value,
+    );
+    surely_greater(below2 * d1, above1 * d2) || surely_greater(below1 * d2, above2 * d1)
+}
+
+/// Whether `x > y` holds for the exact products that `x` and `y` round, by
+/// a margin that survives rounding them and dividing them back.
+#[inline]
+fn surely_greater(x: f64, y: f64) -> bool {
+    let scale = x.abs() + y.abs();
+    // NaN and infinities fail both tests.
+    x - y > 1e-12 * scale && scale > 1e-250 && scale < 1e300
 }
 
 /// The farthest sample after `anchor` that a straight segment from `anchor`
@@ -101,6 +176,95 @@ mod tests {
                 fixed: i == 0 || i == last,
             })
             .collect()
+    }
+
+    /// `thin` by [`farthest_reach`] alone.
+    fn thin_by_reach(samples: &[Sample], tolerance: f64) -> Vec<(Time, f64)> {
+        let mut out = vec![(samples[0].time, samples[0].value)];
+        let mut anchor = 0;
+        while anchor + 1 < samples.len() {
+            anchor = farthest_reach(samples, anchor, tolerance);
+            out.push((samples[anchor].time, samples[anchor].value));
+        }
+        out
+    }
+
+    #[test]
+    fn the_shortcut_makes_the_same_decisions() {
+        let mut seed = 0x2545_F491_4F6C_DD1Du64;
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut shortcuts = 0;
+        for case in 0..3000 {
+            let tolerance: f64 = [1e-6, 1e-3, 0.0, -1.0, 1e-9][case % 5];
+            let n = 2 + (random() * 300.0) as usize;
+            // Curves whose second difference is near the tolerance, so
+            // that many anchors sit at the edge of a decision; some with
+            // values on a coarse grid (exact ties), irregular steps, or a
+            // huge or tiny scale.
+            let curvature = tolerance.abs().max(1e-7) * (0.5 + 8.0 * random());
+            let scale = [1.0, 1.0, 1e-200, 1e200, 1.0][(case / 5) % 5];
+            let mut t = 0i64;
+            let points: Vec<(i64, f64)> = (0..n)
+                .map(|k| {
+                    t += if case % 3 == 0 {
+                        1 + (random() * 3e7) as i64
+                    } else {
+                        16_666_667
+                    };
+                    let x = k as f64;
+                    let mut v = curvature * x * x / 2.0 + random() * curvature * 0.01;
+                    if case % 7 == 0 {
+                        v = (v / curvature * 4.0).round() * curvature / 4.0;
+                    }
+                    (t, v * scale)
+                })
+                .collect();
+            let input = samples(&points);
+            let reference = thin_by_reach(&input, tolerance);
+            assert_eq!(thin(&input, tolerance), reference, "case {case}");
+            shortcuts += (0..n)
+                .filter(|&a| stops_at_next(&input, a, tolerance))
+                .count();
+        }
+        // The shortcut is taken, not only refused.
+        assert!(shortcuts > 10_000, "{shortcuts}");
+        // Next samples whose bounds all but tie: the third sample's lower
+        // bound against the second's upper bound, or the reverse, apart by
+        // a relative 10⁻¹⁶ to 10⁻⁸.
+        let mut random = {
+            let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+            move || {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                (seed >> 11) as f64 / (1u64 << 53) as f64
+            }
+        };
+        for case in 0..200_000 {
+            let tolerance = [1e-6, 1e-3, 0.25][case % 3];
+            let va = random() - 0.5;
+            let v1 = va + random() - 0.5;
+            let (d1, d2) = (1 + (random() * 3e7) as i64, 2 + (random() * 3e7) as i64);
+            let d2 = d1 + d2;
+            let delta = (random() - 0.5) * 10f64.powf(-8.0 - 8.0 * random());
+            let ratio = d2 as f64 / d1 as f64;
+            let v2 = if case % 2 == 0 {
+                va + tolerance + (v1 + tolerance - va) * ratio * (1.0 + delta)
+            } else {
+                va - tolerance + (v1 - tolerance - va) * ratio * (1.0 + delta)
+            };
+            let input = samples(&[(0, va), (d1, v1), (d2, v2), (d2 + 1, 0.0)]);
+            assert_eq!(
+                thin(&input, tolerance),
+                thin_by_reach(&input, tolerance),
+                "near tie {case}"
+            );
+        }
     }
 
     #[test]
