@@ -9,7 +9,9 @@
 //! come before it); [`ItemId`] is its index in the file's [`ItemTree`].
 //!
 //! `main`'s actions are items too: runs of them, its *parts*
-//! ([`crate::parts`]), each named by the hash of its code. `main`'s own
+//! ([`crate::parts`]), each named by its place among them (an edit that
+//! keeps the runs before it keeps every part's key, and a part whose text
+//! did not change compares equal). `main`'s own
 //! item keeps only its skeleton: its keyword, parameters and brackets,
 //! with an empty `PART` node where each part stands.
 
@@ -21,8 +23,8 @@ use rowan::{GreenNode, NodeOrToken};
 use crate::anchor::TokenTable;
 use crate::resolved::Name;
 
-/// How many items of each kind, name and code hash were seen so far.
-type Seen = std::collections::HashMap<(ItemKind, Option<Name>, u64), u32>;
+/// How many items of each kind and name were seen so far.
+type Seen = std::collections::HashMap<(ItemKind, Option<Name>), u32>;
 
 /// The index of an item in its file's [`ItemTree`], in source order.
 pub type ItemId = Idx<Item>;
@@ -48,10 +50,9 @@ pub struct ItemKey {
     pub kind: ItemKind,
     /// The defined name (`None` for `main`).
     pub name: Option<Name>,
-    /// How many earlier items have the same kind, name and code hash.
+    /// How many earlier items have the same kind and name (for a part,
+    /// its place among `main`'s parts).
     pub nth: u32,
-    /// For a part, the hash of its code (0 for other items).
-    pub code: u64,
 }
 
 /// One item: its tree and where it stands.
@@ -147,7 +148,7 @@ impl ItemTree {
                     let green = split
                         .as_ref()
                         .map_or_else(|| node.to_owned(), |s| s.skeleton.clone());
-                    let id = tree.push(&mut seen, kind, name, 0, green, offset, len);
+                    let id = tree.push(&mut seen, kind, name, green, offset, len);
                     if kind == ItemKind::Main {
                         tree.main = Some(id);
                         pieces = split.map(|s| (offset, s.pieces));
@@ -168,7 +169,6 @@ impl ItemTree {
                 &mut seen,
                 ItemKind::Part,
                 None,
-                piece.hash,
                 piece.green,
                 main_offset + piece.offset,
                 len,
@@ -178,24 +178,21 @@ impl ItemTree {
         tree
     }
 
-    /// Adds an item, keyed by its kind, name and code hash.
-    #[allow(clippy::too_many_arguments)]
+    /// Adds an item, keyed by its kind, name and place among those.
     fn push(
         &mut self,
         seen: &mut Seen,
         kind: ItemKind,
         name: Option<Name>,
-        code: u64,
         green: GreenNode,
         offset: u32,
         len: u32,
     ) -> ItemId {
-        let nth = seen.entry((kind, name.clone(), code)).or_insert(0);
+        let nth = seen.entry((kind, name.clone())).or_insert(0);
         let key = ItemKey {
             kind,
             name,
             nth: *nth,
-            code,
         };
         *nth += 1;
         let id = item_id(self.items.len());

@@ -42,8 +42,6 @@ pub(crate) struct Piece {
     pub(crate) green: GreenNode,
     /// Its byte offset from `main`'s start.
     pub(crate) offset: u32,
-    /// The hash of its code (its actions' code, in order).
-    pub(crate) hash: u64,
 }
 
 /// `main` cut into its skeleton and its runs.
@@ -134,14 +132,12 @@ fn cut(elements: &[Element], kind: rowan::SyntaxKind, mut offset: u32) -> Vec<Pi
     let mut run: Vec<Element> = Vec::new();
     let mut run_offset = offset;
     let mut actions = 0usize;
-    let mut hasher = FxHasher::default();
     let mut at_cut = false;
     let mut total = 0usize;
-    let mut close = |run: &mut Vec<Element>, hasher: &mut FxHasher, start: u32| {
+    let mut close = |run: &mut Vec<Element>, start: u32| {
         pieces.push(Piece {
             green: GreenNode::new(kind, run.drain(..)),
             offset: start,
-            hash: std::mem::take(hasher).finish(),
         });
     };
     for element in elements {
@@ -149,13 +145,12 @@ fn cut(elements: &[Element], kind: rowan::SyntaxKind, mut offset: u32) -> Vec<Pi
             && is_action(kind_of(node.kind()))
         {
             if actions >= MAX_ACTIONS || (actions >= MIN_ACTIONS && at_cut) {
-                close(&mut run, &mut hasher, run_offset);
+                close(&mut run, run_offset);
                 run_offset = offset;
                 actions = 0;
             }
             let code = cache.hash_of(node);
             used += 1;
-            code.hash(&mut hasher);
             at_cut = code.is_multiple_of(CUT_ONE_IN);
             actions += 1;
             total += 1;
@@ -164,7 +159,7 @@ fn cut(elements: &[Element], kind: rowan::SyntaxKind, mut offset: u32) -> Vec<Pi
         run.push(element.clone());
     }
     if total > 0 {
-        close(&mut run, &mut hasher, run_offset);
+        close(&mut run, run_offset);
     }
     cache.prune(used);
     pieces
@@ -289,7 +284,12 @@ mod tests {
         let end = start + text[start..].find('\n').unwrap() + 1;
         let edited = format!("{}{}", &text[..start], &text[end..]);
         let after = split_main(&main_of(&edited)).expect("actions");
-        let hashes = |s: &Split| s.pieces.iter().map(|p| p.hash).collect::<Vec<_>>();
+        let hashes = |s: &Split| {
+            s.pieces
+                .iter()
+                .map(|p| code_hash(&p.green))
+                .collect::<Vec<_>>()
+        };
         let (a, b) = (hashes(&before), hashes(&after));
         let same = a.iter().filter(|h| b.contains(h)).count();
         assert!(

@@ -1,11 +1,11 @@
 //! The item queries: each definition, `main` and each of `main`'s parts
 //! (runs of the actions of its group, [`mimic_analysis::parts`]) is
 //! lowered and laid out on its own, memoised per item (keyed by the file
-//! and the item's [`ItemKey`]; a part's key is the hash of its code), so
-//! that an edit re-runs what it touches:
+//! and the item's [`ItemKey`]; a part's key is its place among the parts),
+//! so that an edit re-runs what it touches:
 //!
 //! ```text
-//! parse ─▶ item_tree ─┬▶ item_keys                              (changes when a part's code does)
+//! parse ─▶ item_tree ─┬▶ item_keys                              (changes when the number of parts does)
 //!                     ├▶ top_level_keys, name_table, definitions (equal unless definitions change)
 //!                     ├▶ part_keys, part_lengths
 //!                     └▶ item_green(key) ─┬▶ item_tokens(key)    (whitespace moves tokens; main: part_lengths)
@@ -21,12 +21,13 @@
 //!
 //! Every query but `item_tree` and `analysis` compares its result with the
 //! previous one, so a result that did not change stops the re-runs there.
-//! An edit inside `main` gives the part it lies in a new key: that part is
-//! lowered and laid out afresh, `main`'s own lowering and layout re-run
-//! only when an alignment or a summary of a part's action changed. The
-//! per-item queries keep the values of their 16,384 most recently used
-//! memos (salsa's LRU), so the memos of parts that edits replaced do not
-//! pile up.
+//! An edit inside `main` changes the tree of the part it lies in: that
+//! part is lowered and laid out again, the others compare equal (the cuts
+//! depend on the content, so they stay where they were unless the edit
+//! makes or removes one, which renumbers the parts after it); `main`'s
+//! own lowering and layout re-run only when an alignment or a summary of
+//! a part's action changed. The keys do not change with the parts' text,
+//! so editing creates no new memos: memory stays what the file needs.
 
 use std::collections::BTreeSet;
 use std::sync::Arc;
@@ -127,21 +128,21 @@ pub(crate) fn definitions(db: &dyn salsa::Database, file: SourceFile) -> Arc<Def
 }
 
 /// The tree of one item, exactly.
-#[salsa::tracked(returns(clone), lru = 16384)]
+#[salsa::tracked(returns(clone))]
 pub(crate) fn item_green(db: &dyn salsa::Database, file: SourceFile, key: ItemKey) -> ItemGreen {
     let tree = item_tree(db, file);
     ItemGreen(tree.find(&key).map(|id| tree[id].green.clone()))
 }
 
 /// The tree of one item, compared without trivia.
-#[salsa::tracked(returns(clone), lru = 16384)]
+#[salsa::tracked(returns(clone))]
 pub(crate) fn item_code(db: &dyn salsa::Database, file: SourceFile, key: ItemKey) -> ItemCode {
     ItemCode(item_green(db, file, key).0)
 }
 
 /// The significant tokens of one item (they move when whitespace does;
 /// `main`'s also when its parts' lengths do).
-#[salsa::tracked(returns(clone), lru = 16384)]
+#[salsa::tracked(returns(clone))]
 pub(crate) fn item_tokens(
     db: &dyn salsa::Database,
     file: SourceFile,
@@ -160,7 +161,7 @@ pub(crate) fn item_tokens(
 
 /// The lowering of one item: position-free, so equal after edits of
 /// whitespace, comments and other items.
-#[salsa::tracked(returns(clone), lru = 16384)]
+#[salsa::tracked(returns(clone))]
 pub(crate) fn lower_item(
     db: &dyn salsa::Database,
     file: SourceFile,
@@ -195,7 +196,7 @@ pub(crate) fn lower_item(
 
 /// The body of one item: equal when only its diagnostics or source map
 /// changed.
-#[salsa::tracked(returns(clone), lru = 16384)]
+#[salsa::tracked(returns(clone))]
 pub(crate) fn item_body(db: &dyn salsa::Database, file: SourceFile, key: ItemKey) -> Arc<ItemBody> {
     Arc::clone(&lower_item(db, file, key).body)
 }
@@ -247,13 +248,13 @@ fn items_of_kind(keys: &[ItemKey], kinds: &[ItemKind]) -> Vec<ItemId> {
 }
 
 /// How many parameters an expression item sets.
-#[salsa::tracked(returns(copy), lru = 16384)]
+#[salsa::tracked(returns(copy))]
 pub(crate) fn expression_size(db: &dyn salsa::Database, file: SourceFile, key: ItemKey) -> usize {
     item_body(db, file, key).levels().len()
 }
 
 /// Pass one of one item.
-#[salsa::tracked(returns(clone), lru = 16384)]
+#[salsa::tracked(returns(clone))]
 pub(crate) fn item_layout(
     db: &dyn salsa::Database,
     file: SourceFile,
@@ -287,7 +288,7 @@ pub(crate) fn item_layout(
 }
 
 /// What users of a macro see of its layout.
-#[salsa::tracked(returns(copy), lru = 16384)]
+#[salsa::tracked(returns(copy))]
 pub(crate) fn item_summary(
     db: &dyn salsa::Database,
     file: SourceFile,
