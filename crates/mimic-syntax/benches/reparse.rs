@@ -81,7 +81,7 @@ fn cases(text: &str) -> Vec<(&'static str, Edit, Reparsed)> {
                 0,
                 "  nod <in=1, value=0.5>;\n",
             ),
-            Reparsed::Block(SyntaxKind::SEQUENCE),
+            Reparsed::Elements(SyntaxKind::SEQUENCE),
         ),
         (
             "line_in_scene",
@@ -92,7 +92,7 @@ fn cases(text: &str) -> Vec<(&'static str, Edit, Reparsed)> {
                 0,
                 "    nose <in=1, value=0.2>;\n",
             ),
-            Reparsed::Block(SyntaxKind::PARALLEL),
+            Reparsed::Elements(SyntaxKind::PARALLEL),
         ),
         (
             "line_in_main",
@@ -103,7 +103,7 @@ fn cases(text: &str) -> Vec<(&'static str, Edit, Reparsed)> {
                 0,
                 "  nose <in=1, value=0.2>;\n",
             ),
-            Reparsed::Block(SyntaxKind::SEQUENCE),
+            Reparsed::Elements(SyntaxKind::SEQUENCE),
         ),
     ]
 }

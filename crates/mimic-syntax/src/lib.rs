@@ -24,6 +24,7 @@ pub mod number;
 mod offset;
 mod parser;
 mod reparse;
+mod reparse_list;
 mod syntax_kind;
 mod token_set;
 mod tree_builder;

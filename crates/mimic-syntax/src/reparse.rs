@@ -2,7 +2,7 @@
 //! parse before it by re-lexing one token or re-parsing one block, and
 //! always identical to a parse from scratch.
 //!
-//! Three paths, tried in order (see `docs/architecture.md`):
+//! Four paths, tried in order (see `docs/architecture.md`):
 //!
 //! 1. **Token.** The edit stays inside one whitespace, comment, name, number
 //!    or string token, the new text is one token of the same kind, it does
@@ -20,7 +20,10 @@
 //!    fragment must be parsed without one, and must consume every token,
 //!    so it makes the decisions the full parse makes. The new subtree
 //!    replaces the old one.
-//! 3. **Full.** Anything else is parsed from scratch.
+//! 3. **Elements** (`reparse_list.rs`, tried before the block): an edit
+//!    between the actions of a group re-parses the run of actions around
+//!    it and splices them into the old group.
+//! 4. **Full.** Anything else is parsed from scratch.
 //!
 //! Errors outside the reparsed region are kept, those after it shifted by
 //! the edit's length change; the region's errors come from its reparse. At
@@ -76,6 +79,9 @@ pub enum Reparsed {
     Token,
     /// One node of this kind was parsed again and replaced.
     Block(SyntaxKind),
+    /// A run of the actions of a group of this kind was parsed again and
+    /// spliced into it.
+    Elements(SyntaxKind),
     /// The whole text was parsed again.
     Full,
 }
@@ -119,6 +125,11 @@ impl Parse {
             let root = self.syntax_node();
             if let Some(parse) = reparse_token(self, &root, edit) {
                 return (parse, Reparsed::Token);
+            }
+            if let Some((parse, kind)) =
+                crate::reparse_list::reparse_elements(self, &root, edit, new_text)
+            {
+                return (parse, Reparsed::Elements(kind));
             }
             if let Some((parse, kind)) = reparse_block(self, &root, edit, new_text) {
                 return (parse, Reparsed::Block(kind));
@@ -347,13 +358,13 @@ fn neighbours_unchanged(token: &SyntaxToken, new_text: &str) -> bool {
 
 /// What the parser knows when it reaches a block: the groups open around
 /// it, and (for definitions) whether `main` came before.
-struct Context {
+pub(crate) struct Context {
     open: Vec<SyntaxKind>,
     after_main: bool,
 }
 
 impl Context {
-    fn of(node: &SyntaxNode) -> Context {
+    pub(crate) fn of(node: &SyntaxNode) -> Context {
         let mut open: Vec<SyntaxKind> = node
             .ancestors()
             .skip(1)
@@ -469,7 +480,7 @@ fn reparse_node(old: &Parse, node: &SyntaxNode, edit: &Edit, new_text: &str) -> 
 
 /// Parses `lexed` as one node of `kind` in `context`, if the grammar does
 /// so without looking outside the fragment and consumes all of it.
-fn parse_fragment(
+pub(crate) fn parse_fragment(
     lexed: &Lexed<'_>,
     kind: SyntaxKind,
     context: &Context,

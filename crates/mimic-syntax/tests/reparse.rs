@@ -181,12 +181,13 @@ fn random_edit(rng: &mut Rng, text: &str) -> Edit {
 struct Shares {
     token: usize,
     block: usize,
+    elements: usize,
     full: usize,
 }
 
 impl Shares {
     fn total(&self) -> usize {
-        self.token + self.block + self.full
+        self.token + self.block + self.elements + self.full
     }
 
     fn percent(&self, n: usize) -> f64 {
@@ -227,6 +228,7 @@ fn run(seed: u64, rounds: u64, chain: usize) -> Shares {
                 match path {
                     Reparsed::Token => shares.token += 1,
                     Reparsed::Block(_) => shares.block += 1,
+                    Reparsed::Elements(_) => shares.elements += 1,
                     Reparsed::Full => shares.full += 1,
                 }
                 text = new_text;
@@ -243,16 +245,90 @@ fn random_chained_edits_reparse_like_a_full_parse() {
     let rounds = env_number("MIMIC_REPARSE_ROUNDS", 2);
     let shares = run(seed, rounds, 40);
     eprintln!(
-        "{} edits: token {:.1}%, block {:.1}%, full {:.1}%",
+        "{} edits: token {:.1}%, block {:.1}%, elements {:.1}%, full {:.1}%",
         shares.total(),
         shares.percent(shares.token),
         shares.percent(shares.block),
+        shares.percent(shares.elements),
         shares.percent(shares.full)
     );
     assert!(shares.total() >= 5_000, "{shares:?}");
     // The test must exercise the incremental paths, not only the fallback.
     assert!(shares.percent(shares.token) >= 15.0, "{shares:?}");
     assert!(shares.percent(shares.block) >= 15.0, "{shares:?}");
+    assert!(shares.elements > 0, "{shares:?}");
+}
+
+/// Lines an editor adds, deletes and pastes in a long group: actions of
+/// every kind, comments, and broken ones.
+const LINES: [&str; 12] = [
+    "  jaw <in=0.1, value=0.5>;\n",
+    "  [ blink; brow <in=0.2, value=0.4>; ]\n",
+    "  head ( 0 0.1; 1 0; )\n",
+    "  { lid <min=0, max=1, period=2, duration=3>; }\n",
+    "  // a note\n",
+    "  /* a block */ smile <in=1, value=1>;\n",
+    "\n",
+    "  jaw <in=0.1, value=0.5>\n",
+    "  [ blink;\n",
+    "  ]\n",
+    "  <left=1> [ jaw <in=1>; ]\n",
+    "  nod;",
+];
+
+#[test]
+fn random_line_edits_in_a_long_group_reparse_like_a_full_parse() {
+    let mut rng = Rng(env_number("MIMIC_REPARSE_SEED", 0x5eed_2026) | 1);
+    let mut shares = Shares::default();
+    for _ in 0..20 {
+        let mut text = String::from("main {\n");
+        for i in 0..60 {
+            text.push_str(LINES[i % 7]);
+        }
+        text.push_str("}\n");
+        let mut current = parse(&text);
+        for _ in 0..60 {
+            let starts: Vec<usize> = std::iter::once(0)
+                .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+                .filter(|&i| i < text.len())
+                .collect();
+            let a = starts[rng.below(starts.len())];
+            let b = starts[rng.below(starts.len())];
+            let (a, b) = (a.min(b), a.max(b));
+            let edit = match rng.below(3) {
+                // Delete whole lines.
+                0 => Edit::new(
+                    TextRange::new(TextSize::new(a as u32), TextSize::new(b as u32)),
+                    "",
+                ),
+                // Paste a line of the pool.
+                1 => Edit::new(
+                    TextRange::empty(TextSize::new(a as u32)),
+                    LINES[rng.below(LINES.len())],
+                ),
+                // Move lines: paste some of the text elsewhere.
+                _ => Edit::new(TextRange::empty(TextSize::new(b as u32)), &text[a..b]),
+            };
+            let new_text = edit.apply(&text).expect("edits fall on boundaries");
+            let (incremental, path) = current.reparse(&edit, &new_text);
+            let full = parse(&new_text);
+            assert!(
+                incremental == full,
+                "reparse ({path:?}) differs\nedit: {edit:?}\nold text: {text:?}\n--- incremental\n{}\n--- full\n{}",
+                incremental.debug_tree(),
+                full.debug_tree()
+            );
+            if let Reparsed::Elements(_) = path {
+                shares.elements += 1;
+            } else {
+                shares.full += 1;
+            }
+            text = new_text;
+            current = incremental;
+        }
+    }
+    // Most such edits keep the run's neighbours free of errors.
+    assert!(shares.percent(shares.elements) >= 10.0, "{shares:?}");
 }
 
 /// Checks one edit of `text` against a full parse and returns its path.
@@ -289,16 +365,34 @@ fn each_path_on_typical_edits() {
     );
     assert_eq!(
         path_of(PROGRAM, "eyelid", 0, "nod; "),
-        Reparsed::Block(SEQUENCE)
+        Reparsed::Elements(SEQUENCE)
     );
     assert_eq!(path_of(PROGRAM, "0.5; )", 3, "0.25"), Reparsed::Token);
     assert_eq!(
         path_of(PROGRAM, "; ) ]", 0, " 2;"),
         Reparsed::Block(KEYFRAMES)
     );
+    // Between the actions of a group: only the actions around the edit.
     assert_eq!(
         path_of(PROGRAM, " brow", 0, " lip;"),
-        Reparsed::Block(PARALLEL)
+        Reparsed::Elements(PARALLEL)
+    );
+    assert_eq!(
+        path_of(PROGRAM, "  jaw <in=1", 25, ""),
+        Reparsed::Elements(SEQUENCE)
+    );
+    assert_eq!(
+        path_of(PROGRAM, "  [ brow", 0, "  jaw <in=2, value=1>;\n"),
+        Reparsed::Elements(SEQUENCE)
+    );
+    assert_eq!(
+        path_of(PROGRAM, "  [ brow", 27, ""),
+        Reparsed::Elements(SEQUENCE)
+    );
+    // An error next to the run: the enclosing block instead.
+    assert_ne!(
+        path_of(PROGRAM, "  [ brow", 0, "  jaw <in=2, value=1>\n"),
+        Reparsed::Elements(SEQUENCE)
     );
     // A name turned into a keyword, a number into a name: not one token.
     assert_ne!(path_of(PROGRAM, "blink;", 5, "main"), Reparsed::Token);
