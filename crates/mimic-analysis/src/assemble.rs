@@ -6,7 +6,6 @@
 
 use std::collections::BTreeSet;
 
-use crate::body::NodeKind;
 use crate::config::Config;
 use crate::diagnostic::{Code, Diagnostic, Fix, NodeDiagnostic};
 use crate::item::{ItemId, ItemKind, ItemTree, item_index};
@@ -64,13 +63,7 @@ pub fn layout_items(
         .dependency_order
         .iter()
         .map(|&def| defs.list[def].item)
-        .chain(
-            items
-                .iter()
-                .map(|(id, _)| id)
-                .filter(|&id| Some(id) != items.main()),
-        )
-        .chain(items.main());
+        .chain(items.main_last());
     for item in order {
         let index = item_index(item);
         if layouts[index].is_some() {
@@ -276,20 +269,13 @@ pub fn diagnostics(stages: &Stages<'_>) -> Vec<Diagnostic> {
 /// group at the action in its part).
 fn place_layout(stages: &Stages<'_>, item: ItemId, out: &mut Vec<Diagnostic>) {
     let layout = stages.layouts[item_index(item)];
-    let body = &stages.lowered[item_index(item)].body;
-    let real = |node: crate::lower::NodeId| match body.nodes[node].kind {
-        NodeKind::Part { part, index } => stages
-            .items
-            .parts()
-            .get(part as usize)
-            .and_then(|&p| {
-                let roots = &stages.lowered[item_index(p)].body.roots;
-                roots
-                    .get(index as usize)
-                    .map(|&node| SourceRef { item: p, node })
-            })
-            .unwrap_or(SourceRef { item, node }),
-        _ => SourceRef { item, node },
+    let real = |node| {
+        crate::parts::stood_for(
+            SourceRef { item, node },
+            stages.items.main(),
+            stages.items.parts(),
+            |i| &stages.lowered[item_index(i)].body,
+        )
     };
     out.extend(
         layout

@@ -206,6 +206,15 @@ impl ItemTree {
         id
     }
 
+    /// Every item, `main` after all the others (so after its parts, which
+    /// its lowering and layout read).
+    pub fn main_last(&self) -> impl Iterator<Item = ItemId> + '_ {
+        self.iter()
+            .map(|(id, _)| id)
+            .filter(|&id| Some(id) != self.main)
+            .chain(self.main)
+    }
+
     /// `main`'s parts, in source order.
     pub fn parts(&self) -> &[ItemId] {
         &self.parts

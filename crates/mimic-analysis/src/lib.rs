@@ -124,12 +124,7 @@ pub fn analyze(
     let names = NameTable::new(&items);
     // `main` last: its lowering needs its parts' alignments.
     let mut lowered: Vec<Option<LoweredItem>> = vec![None; items.len()];
-    let order = items
-        .iter()
-        .map(|(id, _)| id)
-        .filter(|&id| Some(id) != items.main())
-        .chain(items.main());
-    for id in order {
+    for id in items.main_last() {
         let part_aligns: Vec<Arc<Vec<params::Align>>> = if Some(id) == items.main() {
             items
                 .parts()

@@ -28,6 +28,10 @@ use mimic_syntax::SyntaxKind::{self, *};
 use rowan::{GreenNode, GreenNodeData, GreenToken, NodeOrToken};
 use rustc_hash::{FxBuildHasher, FxHasher};
 
+use crate::body::{ItemBody, NodeKind};
+use crate::item::ItemId;
+use crate::source_map::SourceRef;
+
 /// A run ends at a cut when the hash of an action's code is a multiple of
 /// this.
 pub const CUT_ONE_IN: u64 = 32;
@@ -53,6 +57,25 @@ pub(crate) struct Split {
 }
 
 type Element = NodeOrToken<GreenNode, GreenToken>;
+
+/// The node `at` stands for: for a stand-in in `main`'s body
+/// ([`NodeKind::Part`]), the action in its part; else `at` itself.
+/// `body_of` gives an item's body.
+pub(crate) fn stood_for<'a>(
+    at: SourceRef,
+    main: Option<ItemId>,
+    parts: &[ItemId],
+    body_of: impl Fn(ItemId) -> &'a ItemBody,
+) -> SourceRef {
+    if Some(at.item) == main
+        && let NodeKind::Part { part, index } = body_of(at.item).nodes[at.node].kind
+        && let Some(&item) = parts.get(part as usize)
+        && let Some(&node) = body_of(item).roots.get(index as usize)
+    {
+        return SourceRef { item, node };
+    }
+    at
+}
 
 fn kind_of(raw: rowan::SyntaxKind) -> SyntaxKind {
     SyntaxKind::from_raw(raw.0).unwrap_or(ERROR)
@@ -133,7 +156,6 @@ fn cut(elements: &[Element], kind: rowan::SyntaxKind, mut offset: u32) -> Vec<Pi
     let mut run_offset = offset;
     let mut actions = 0usize;
     let mut at_cut = false;
-    let mut total = 0usize;
     let mut close = |run: &mut Vec<Element>, start: u32| {
         pieces.push(Piece {
             green: GreenNode::new(kind, run.drain(..)),
@@ -149,16 +171,14 @@ fn cut(elements: &[Element], kind: rowan::SyntaxKind, mut offset: u32) -> Vec<Pi
                 run_offset = offset;
                 actions = 0;
             }
-            let code = cache.hash_of(node);
-            used += 1;
-            at_cut = code.is_multiple_of(CUT_ONE_IN);
+            at_cut = cache.hash_of(node).is_multiple_of(CUT_ONE_IN);
             actions += 1;
-            total += 1;
+            used += 1;
         }
         offset += u32::from(element.text_len());
         run.push(element.clone());
     }
-    if total > 0 {
+    if used > 0 {
         close(&mut run, run_offset);
     }
     cache.prune(used);
@@ -166,7 +186,6 @@ fn cut(elements: &[Element], kind: rowan::SyntaxKind, mut offset: u32) -> Vec<Pi
 }
 
 /// The hashes of the code of the action nodes seen lately, by address.
-#[derive(Default)]
 struct HashCache {
     /// Node address → the node (held, so the address stays its own) and
     /// the hash of its code, with the generation that last used it.
@@ -174,19 +193,16 @@ struct HashCache {
     generation: u64,
 }
 
-static HASHES: Mutex<Option<HashCache>> = Mutex::new(None);
+static HASHES: Mutex<HashCache> = Mutex::new(HashCache {
+    map: HashMap::with_hasher(FxBuildHasher),
+    generation: 0,
+});
 
-trait CacheSlot {
-    fn hash_of(&mut self, node: &GreenNode) -> u64;
-    fn prune(&mut self, used: usize);
-}
-
-impl CacheSlot for Option<HashCache> {
+impl HashCache {
     fn hash_of(&mut self, node: &GreenNode) -> u64 {
-        let cache = self.get_or_insert_with(HashCache::default);
-        let generation = cache.generation;
+        let generation = self.generation;
         let key = std::ptr::from_ref::<GreenNodeData>(node) as usize;
-        let entry = cache
+        let entry = self
             .map
             .entry(key)
             .or_insert_with(|| (node.clone(), code_hash(node), generation));
@@ -197,12 +213,11 @@ impl CacheSlot for Option<HashCache> {
     /// Ends a generation; forgets the nodes not used lately once the cache
     /// holds many more than one tree uses.
     fn prune(&mut self, used: usize) {
-        let cache = self.get_or_insert_with(HashCache::default);
-        if cache.map.len() > 2 * used + 4096 {
-            let generation = cache.generation;
-            cache.map.retain(|_, entry| entry.2 == generation);
+        if self.map.len() > 2 * used + 4096 {
+            let generation = self.generation;
+            self.map.retain(|_, entry| entry.2 == generation);
         }
-        cache.generation += 1;
+        self.generation += 1;
     }
 }
 

@@ -161,14 +161,9 @@ impl<'a> Emitter<'a> {
     /// The node `at` stands for: the action in its part for a stand-in in
     /// `main`'s group, else `at` itself.
     fn real(&self, at: SourceRef) -> SourceRef {
-        if at.item == self.parts.main
-            && let NodeKind::Part { part, index } = self.unit(at.item).body.nodes[at.node].kind
-            && let Some(&item) = self.parts.parts.get(part as usize)
-            && let Some(&node) = self.unit(item).body.roots.get(index as usize)
-        {
-            return SourceRef { item, node };
-        }
-        at
+        crate::parts::stood_for(at, Some(self.parts.main), self.parts.parts, |item| {
+            self.unit(item).body
+        })
     }
 
     fn push_entry(
@@ -218,7 +213,6 @@ impl<'a> Emitter<'a> {
 
     /// Emits node `at` starting at `start`, and everything inside it.
     fn emit(&mut self, at: SourceRef, start: Time, outer: Context) {
-        let at = self.real(at);
         let unit = self.unit(at.item);
         let node = &unit.body.nodes[at.node];
         let end = match unit.layout.extent(at.node) {
@@ -301,12 +295,12 @@ impl<'a> Emitter<'a> {
                     return;
                 };
                 for place in &layout.places {
+                    // A stand-in of `main`'s group is emitted as its action.
+                    let placed = self.real(child(place.child));
                     let Some(child_start) = start.checked_add(place.start) else {
-                        self.diagnostics
-                            .push(overflow(self.real(child(place.child))));
+                        self.diagnostics.push(overflow(placed));
                         continue;
                     };
-                    let placed = self.real(child(place.child));
                     let placed_body = self.unit(placed.item).body;
                     if placed_body.is_elastic(placed.node) {
                         let elastic = &placed_body.nodes[placed.node];

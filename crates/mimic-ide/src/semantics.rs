@@ -264,6 +264,7 @@ pub(crate) fn item_layout(
         ItemKind::Main => part_summaries(db, file),
         _ => Arc::default(),
     };
+    let roots: Vec<&[Summary]> = parts.iter().map(|p| p.as_slice()).collect();
     let body = item_body(db, file, key);
     let defs = definitions(db, file);
     let recursive = recursive_macros(db, file);
@@ -279,10 +280,7 @@ pub(crate) fn item_layout(
         &Dependencies {
             macro_summary: &macro_summary,
             expression_size: &expression_size,
-            part_summary: &|part, index| {
-                let roots = parts.get(part as usize)?;
-                roots.get(index as usize).copied()
-            },
+            part_summary: &|part, index| assemble::part_summary(&roots, part, index),
         },
     ))
 }
