@@ -154,10 +154,10 @@ fn fits(old: &Parse, edit: &Edit, new_text: &str) -> bool {
 /// Maps old offsets to new ones around a changed region: kept up to
 /// `keep_until`, moved by the length change from `old_end` on, and unknown
 /// in between.
-struct Shift {
-    keep_until: TextSize,
-    old_end: TextSize,
-    new_end: TextSize,
+pub(crate) struct Shift {
+    pub(crate) keep_until: TextSize,
+    pub(crate) old_end: TextSize,
+    pub(crate) new_end: TextSize,
 }
 
 impl Shift {
@@ -171,7 +171,7 @@ impl Shift {
         }
     }
 
-    fn error(&self, error: &SyntaxError) -> Option<SyntaxError> {
+    pub(crate) fn error(&self, error: &SyntaxError) -> Option<SyntaxError> {
         let start = self.offset(error.range.start())?;
         let end = self.offset(error.range.end())?;
         Some(SyntaxError {

@@ -17,7 +17,7 @@ use rowan::{GreenNodeData, GreenTokenData, NodeOrToken, TextRange, TextSize};
 
 use crate::SyntaxKind::{self, *};
 use crate::lexer::tokenize;
-use crate::reparse::{Context, parse_fragment};
+use crate::reparse::{Context, Shift, parse_fragment};
 use crate::{Code, Edit, Parse, SyntaxNode};
 
 /// Tokens after which the lexer starts afresh whatever follows: the last
@@ -98,14 +98,13 @@ pub(crate) fn reparse_elements(
     let fragment = format!("{open_text}{new_region}{close_text}");
     let lexed = tokenize(&fragment);
     // The run's last token must not join the first token after it.
-    let n = lexed.kinds.len();
-    let last_new = *lexed.kinds.get(n.checked_sub(2)?)?;
-    if !lexed.errors.is_empty()
-        || !(last_new == WHITESPACE || ENDS[2..].contains(&last_new) || n == 2)
-    {
+    // (An empty run leaves the opener there, which cannot join either.)
+    let last_new = *lexed.kinds.get(lexed.kinds.len().checked_sub(2)?)?;
+    if !lexed.errors.is_empty() || !(last_new == WHITESPACE || ENDS.contains(&last_new)) {
         return None;
     }
-    let (green, mut new_errors) = parse_fragment(&lexed, group.kind(), &Context::of(&group))?;
+    let (fragment_green, mut new_errors) =
+        parse_fragment(&lexed, group.kind(), &Context::of(&group))?;
     // A run without actions is an "empty group" alone, not in a group that
     // has actions outside it.
     let actions_outside = children[..lo]
@@ -117,30 +116,24 @@ pub(crate) fn reparse_elements(
     if !new_errors.is_empty() {
         return None;
     }
-    let kids: Vec<_> = green.children().map(|c| c.to_owned()).collect();
+    let kids: Vec<_> = fragment_green.children().map(|c| c.to_owned()).collect();
     let inner = kids.get(1..kids.len().checked_sub(1)?)?;
     if kids.first().map(|k| k.kind()) != Some(opener.into())
         || kids.last().map(|k| k.kind()) != Some(closer.into())
     {
         return None;
     }
-    let new_group = group
-        .green()
-        .splice_children(lo..hi + 1, inner.iter().cloned());
-    let grown = i64::from(u32::from(new_end)) - i64::from(u32::from(region.end()));
+    let new_group = green.splice_children(lo..hi + 1, inner.iter().cloned());
+    // No error touches the region: those before it stay, those after move.
+    let shift = Shift {
+        keep_until: region.start(),
+        old_end: region.end(),
+        new_end,
+    };
     let errors = errors
         .iter()
-        .map(|e| {
-            if e.range.start() >= region.end() {
-                let mut e = e.clone();
-                let at = |o: TextSize| TextSize::from((i64::from(u32::from(o)) + grown) as u32);
-                e.range = TextRange::new(at(e.range.start()), at(e.range.end()));
-                e
-            } else {
-                e.clone()
-            }
-        })
-        .collect::<Vec<_>>();
+        .map(|e| shift.error(e))
+        .collect::<Option<Vec<_>>>()?;
     Some((
         Parse {
             green: group.replace_with(new_group),
