@@ -91,8 +91,10 @@ impl<F: Fn(&mut f64, f64)> ForShape for RampRun<'_, F> {
 }
 
 impl<F: Fn(&mut f64, f64)> RampRun<'_, F> {
-    /// Every instant by the formula of `Term::at`.
-    fn direct<S: ShapeFn>(self) {
+    /// Puts `x + dy·f` at every instant, `f` made by `shape` from the
+    /// instant's `rel − t0` and its quotient by `span` (not clamped).
+    #[inline]
+    fn fill(self, mut shape: impl FnMut(i64, f64) -> f64) {
         let RampRun {
             x,
             dy,
@@ -104,32 +106,25 @@ impl<F: Fn(&mut f64, f64)> RampRun<'_, F> {
             put,
         } = self;
         for (o, &t) in out.iter_mut().zip(times) {
-            let rel = t.saturating_sub(origin).nanos();
-            let u = ((rel - t0) as f64 / span).clamp(0.0, 1.0);
-            put(o, x + dy * S::apply(u));
+            let from = t.saturating_sub(origin).nanos() - t0;
+            put(o, x + dy * shape(from, from as f64 / span));
         }
+    }
+
+    /// Every instant by the formula of `Term::at`.
+    fn direct<S: ShapeFn>(self) {
+        self.fill(|_, raw| S::apply(raw.clamp(0.0, 1.0)));
     }
 
     /// `(1 − cos πu) / 2`, with `(cos πu, sin πu)` turned from instant to
     /// instant.
     fn sin(self) {
-        let RampRun {
-            x,
-            dy,
-            origin,
-            t0,
-            span,
-            times,
-            out,
-            put,
-        } = self;
+        let span = self.span;
         let mut steps = Steps::new((0.0, 1.0));
         // The cosine and sine at the last instant and its `rel − t0`.
         let mut last: Option<((f64, f64), i64)> = None;
         let mut left = 0;
-        for (o, &t) in out.iter_mut().zip(times) {
-            let from = t.saturating_sub(origin).nanos() - t0;
-            let raw = from as f64 / span;
+        self.fill(|from, raw| {
             let inside = (0.0..=1.0).contains(&raw);
             let cos = match last {
                 Some((turn, at)) if left > 0 && inside && from > at => {
@@ -148,29 +143,18 @@ impl<F: Fn(&mut f64, f64)> RampRun<'_, F> {
                     cos
                 }
             };
-            put(o, x + dy * ((1.0 - cos) / 2.0));
-        }
+            (1.0 - cos) / 2.0
+        });
     }
 
     /// `(10^u − 1) / 9`, with `10^u` multiplied from instant to instant.
     fn exp(self) {
-        let RampRun {
-            x,
-            dy,
-            origin,
-            t0,
-            span,
-            times,
-            out,
-            put,
-        } = self;
+        let span = self.span;
         let mut steps = Steps::new(1.0);
         // `10^u` at the last instant and its `rel − t0`.
         let mut last: Option<(f64, i64)> = None;
         let mut left = 0;
-        for (o, &t) in out.iter_mut().zip(times) {
-            let from = t.saturating_sub(origin).nanos() - t0;
-            let raw = from as f64 / span;
+        self.fill(|from, raw| {
             let inside = (0.0..=1.0).contains(&raw);
             let power = match last {
                 Some((power, at)) if left > 0 && inside && from > at => {
@@ -187,8 +171,8 @@ impl<F: Fn(&mut f64, f64)> RampRun<'_, F> {
                     power
                 }
             };
-            put(o, x + dy * ((power - 1.0) / 9.0));
-        }
+            (power - 1.0) / 9.0
+        });
     }
 }
 
@@ -218,8 +202,10 @@ impl<F: Fn(&mut f64, f64)> ForShape for WaveRun<'_, F> {
 }
 
 impl<F: Fn(&mut f64, f64)> WaveRun<'_, F> {
-    /// Every instant by the formula of `Term::at`.
-    fn direct<S: ShapeFn>(self) {
+    /// Puts `min + range·w` at every instant, `w` made by `shape` from the
+    /// instant's `τ`, its phase and the phase.
+    #[inline]
+    fn fill(self, mut shape: impl FnMut(Time, f64, &Phase) -> f64) {
         let WaveRun {
             min,
             range,
@@ -230,36 +216,32 @@ impl<F: Fn(&mut f64, f64)> WaveRun<'_, F> {
             put,
         } = self;
         for (o, &t) in out.iter_mut().zip(times) {
-            let p = phase.at(t.saturating_sub(start));
-            let w = if p <= 0.5 {
+            let tau = t.saturating_sub(start);
+            let p = phase.at(tau);
+            put(o, min + range * shape(tau, p, phase));
+        }
+    }
+
+    /// Every instant by the formula of `Term::at`.
+    fn direct<S: ShapeFn>(self) {
+        self.fill(|_, p, _| {
+            if p <= 0.5 {
                 S::apply(2.0 * p)
             } else {
                 S::apply(2.0 - 2.0 * p)
-            };
-            put(o, min + range * w);
-        }
+            }
+        });
     }
 
     /// `(1 − cos 2πp) / 2` (both halves: `cos π(2 − 2p) = cos 2πp`), with
     /// `(cos 2πp, sin 2πp)` turned by the exact phase of each step.
     fn sin(self) {
-        let WaveRun {
-            min,
-            range,
-            start,
-            phase,
-            times,
-            out,
-            put,
-        } = self;
         let mut steps = Steps::new(None);
         // The cosine and sine at the last instant, its `τ` and whether its
         // phase is past ½.
         let mut last: Option<((f64, f64), i64, bool)> = None;
         let mut left = 0;
-        for (o, &t) in out.iter_mut().zip(times) {
-            let tau = t.saturating_sub(start);
-            let p = phase.at(tau);
+        self.fill(|tau, p, phase| {
             let tau = tau.nanos();
             // Each half period starts anew, and its corner (an extreme the
             // output keeps) comes from the formula.
@@ -289,8 +271,8 @@ impl<F: Fn(&mut f64, f64)> WaveRun<'_, F> {
                     cos
                 }
             };
-            put(o, min + range * ((1.0 - cos) / 2.0));
-        }
+            (1.0 - cos) / 2.0
+        });
     }
 }
 
