@@ -36,10 +36,10 @@ pub enum NodeKind {
     Keyframes {
         /// The parameter.
         parameter: Name,
-        /// Key times.
-        times: Vec<Time>,
+        /// Key times (shared with every expansion's atomic action).
+        times: Arc<[Time]>,
         /// Key values.
-        values: Vec<f64>,
+        values: Arc<[f64]>,
     },
     /// A use of the `def` macro of this name.
     Macro(Name),

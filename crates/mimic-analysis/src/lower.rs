@@ -385,8 +385,8 @@ impl Lowerer<'_> {
                     Some((times, values)) => self.push(
                         NodeKind::Keyframes {
                             parameter,
-                            times,
-                            values,
+                            times: times.into(),
+                            values: values.into(),
                         },
                         params,
                         range,

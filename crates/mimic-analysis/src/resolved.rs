@@ -208,10 +208,11 @@ pub enum Curve {
     },
     /// Keyframes (spec 6.4).
     Keyframes {
-        /// Key times relative to the action's start, non-decreasing.
-        times: Vec<Time>,
+        /// Key times relative to the action's start, non-decreasing
+        /// (shared with the lowered action and every expansion of it).
+        times: Arc<[Time]>,
         /// Key values, as many as times.
-        values: Vec<f64>,
+        values: Arc<[f64]>,
     },
 }
 

@@ -186,8 +186,8 @@ mod tests {
     fn keyframes_with_jumps() {
         let keys = action(
             Curve::Keyframes {
-                times: vec![Time::from_secs(1), Time::from_secs(1), Time::from_secs(3)],
-                values: vec![0.0, 1.0, 0.0],
+                times: vec![Time::from_secs(1), Time::from_secs(1), Time::from_secs(3)].into(),
+                values: vec![0.0, 1.0, 0.0].into(),
             },
             10,
             13,
