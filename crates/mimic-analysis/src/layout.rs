@@ -56,6 +56,8 @@ pub struct GroupLayout {
 pub struct Size {
     /// Timeline entries.
     pub entries: u64,
+    /// Atomic actions among them (what pass two reserves room for).
+    pub atomic: u64,
     /// Nesting depth.
     pub depth: u32,
 }
@@ -163,12 +165,18 @@ impl Layouter<'_> {
             self.out.sizes.insert(id, size);
             return size;
         }
+        let atomic = matches!(
+            self.body.nodes[id].kind,
+            NodeKind::Fade(_) | NodeKind::Oscillation(_) | NodeKind::Keyframes { .. }
+        );
         let mut size = Size {
             entries: 1,
+            atomic: u64::from(atomic),
             depth: 1,
         };
         let mut add = |inner: Size| {
             size.entries = size.entries.saturating_add(inner.entries);
+            size.atomic = size.atomic.saturating_add(inner.atomic);
             size.depth = size.depth.max(inner.depth.saturating_add(1));
         };
         match &self.body.nodes[id].kind {
@@ -183,8 +191,10 @@ impl Layouter<'_> {
                 }
             }
             NodeKind::Expression(name) => {
+                let levels = (self.deps.expression_size)(name) as u64;
                 add(Size {
-                    entries: (self.deps.expression_size)(name) as u64,
+                    entries: levels,
+                    atomic: levels,
                     depth: 1,
                 });
             }

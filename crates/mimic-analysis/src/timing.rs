@@ -126,9 +126,15 @@ pub fn resolve(parts: &ProgramParts<'_>) -> Timed {
     if end <= Time::ZERO {
         timed.empty_end = Some((at, end));
     }
+    // The sizes are known (and under the limit): no vector grows.
+    let program = ResolvedProgram {
+        timeline: Vec::with_capacity(size.entries as usize),
+        actions: Vec::with_capacity(size.atomic as usize),
+        ..ResolvedProgram::default()
+    };
     let mut emitter = Emitter {
         parts,
-        program: ResolvedProgram::default(),
+        program,
         diagnostics: Vec::new(),
         before_zero_reported: HashSet::new(),
     };
