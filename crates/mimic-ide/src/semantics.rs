@@ -19,7 +19,7 @@
 //! everything ─▶ analysis (placed diagnostics, source map; re-run on every edit, cheap)
 //! ```
 //!
-//! Every query but `item_tree` and `analysis` compares its result with the
+//! Every query but `item_tree`, `resolved` and `analysis` compares its result with the
 //! previous one, so a result that did not change stops the re-runs there.
 //! An edit inside `main` changes the tree of the part it lies in: that
 //! part is lowered and laid out again, the others compare equal (the cuts
@@ -295,8 +295,11 @@ pub(crate) fn item_summary(
     item_layout(db, file, key).summary
 }
 
-/// Pass two and connect resolution: the resolved program.
-#[salsa::tracked(returns(clone))]
+/// Pass two and connect resolution: the resolved program. Not compared
+/// with the previous one: it re-runs only when a body or layout changed,
+/// which changes the program nearly always, and comparing two programs
+/// of 100,000 entries costs as much as a tenth of making one.
+#[salsa::tracked(returns(clone), no_eq)]
 pub(crate) fn resolved(db: &dyn salsa::Database, file: SourceFile) -> Arc<Timed> {
     let keys = item_keys(db, file);
     let defs = definitions(db, file);
