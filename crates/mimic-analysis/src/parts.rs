@@ -3,12 +3,18 @@
 //! and re-lays-out one run, not all of `main`.
 //!
 //! The runs are cut where the content says, not by position, so that
-//! adding or deleting an action moves no boundary but the ones next to it:
-//! a run ends after an action whose code hashes to a *cut* (one in
-//! [`CUT_ONE_IN`]) once it holds [`MIN_ACTIONS`], and after
-//! [`MAX_ACTIONS`] in any case. Everything between the group's brackets
-//! (whitespace, comments, stray tokens) belongs to the run it lies in, so
-//! the runs cover that text without a gap.
+//! adding or deleting an action moves no boundary but the ones next to it
+//! ([`cut_points`]): each action gets the hash of the code of the last
+//! [`WINDOW`] actions up to it, and a run ends after an action whose hash
+//! is the smallest of its neighbourhood (the [`REACH`] actions on either
+//! side) once the run holds [`MIN_ACTIONS`], and after [`MAX_ACTIONS`] in
+//! any case. Hashes of several actions tell apart the places of a program
+//! written as a few repeated blocks, and the smallest of a neighbourhood
+//! always exists: such a program is still cut by its content, once per
+//! repetition, where a one-in-N rule might find no hash to cut at.
+//! Everything between the group's brackets (whitespace, comments, stray
+//! tokens) belongs to the run it lies in, so the runs cover that text
+//! without a gap.
 //!
 //! `main` itself is kept as a *skeleton*: its tree with each run replaced
 //! by an empty [`SyntaxKind::PART`] node. The skeleton's significant
@@ -32,13 +38,15 @@ use crate::body::{ItemBody, NodeKind};
 use crate::item::ItemId;
 use crate::source_map::SourceRef;
 
-/// A run ends at a cut when the hash of an action's code is a multiple of
-/// this.
-pub const CUT_ONE_IN: u64 = 32;
 /// The fewest actions a run holds before it may end at a cut.
 pub const MIN_ACTIONS: usize = 8;
 /// The most actions a run holds.
 pub const MAX_ACTIONS: usize = 512;
+
+/// How many actions' code hashes make the hash of a place.
+pub const WINDOW: usize = 4;
+/// How many places on either side a cut's hash is the smallest of.
+pub const REACH: usize = 24;
 
 /// One run of `main`'s actions, as an item's tree.
 pub(crate) struct Piece {
@@ -150,12 +158,18 @@ pub(crate) fn split_main(main: &GreenNodeData) -> Option<Split> {
 /// is the first element's offset from `main`'s start.
 fn cut(elements: &[Element], kind: rowan::SyntaxKind, mut offset: u32) -> Vec<Piece> {
     let mut cache = HASHES.lock().unwrap_or_else(PoisonError::into_inner);
-    let mut used = 0usize;
+    let hashes: Vec<u64> = elements
+        .iter()
+        .filter_map(|e| e.as_node().filter(|n| is_action(kind_of(n.kind()))))
+        .map(|node| cache.hash_of(node))
+        .collect();
+    cache.prune(hashes.len());
+    drop(cache);
+    let ends = cut_points(&hashes);
     let mut pieces = Vec::new();
     let mut run: Vec<Element> = Vec::new();
     let mut run_offset = offset;
-    let mut actions = 0usize;
-    let mut at_cut = false;
+    let mut action = 0usize;
     let mut close = |run: &mut Vec<Element>, start: u32| {
         pieces.push(Piece {
             green: GreenNode::new(kind, run.drain(..)),
@@ -166,23 +180,72 @@ fn cut(elements: &[Element], kind: rowan::SyntaxKind, mut offset: u32) -> Vec<Pi
         if let NodeOrToken::Node(node) = element
             && is_action(kind_of(node.kind()))
         {
-            if actions >= MAX_ACTIONS || (actions >= MIN_ACTIONS && at_cut) {
+            if action > 0 && ends[action - 1] {
                 close(&mut run, run_offset);
                 run_offset = offset;
-                actions = 0;
             }
-            at_cut = cache.hash_of(node).is_multiple_of(CUT_ONE_IN);
-            actions += 1;
-            used += 1;
+            action += 1;
         }
         offset += u32::from(element.text_len());
         run.push(element.clone());
     }
-    if used > 0 {
+    if action > 0 {
         close(&mut run, run_offset);
     }
-    cache.prune(used);
     pieces
+}
+
+/// For the code hashes of a group's actions, whether a run ends after
+/// each (see the module's documentation).
+pub(crate) fn cut_points(hashes: &[u64]) -> Vec<bool> {
+    let places: Vec<u64> = (0..hashes.len())
+        .map(|i| {
+            let window = &hashes[i.saturating_sub(WINDOW - 1)..=i];
+            let mut h = window.iter().fold(0u64, |acc, &x| {
+                (acc ^ x)
+                    .wrapping_mul(0x9e37_79b9_7f4a_7c15)
+                    .rotate_left(29)
+            });
+            // The finaliser of MurmurHash3: every bit counts.
+            h ^= h >> 33;
+            h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+            h ^= h >> 33;
+            h
+        })
+        .collect();
+    let before = window_minima(places.iter().copied());
+    let mut after = window_minima(places.iter().rev().copied());
+    after.reverse();
+    let mut ends = Vec::with_capacity(places.len());
+    let mut run = 0usize;
+    for (i, &place) in places.iter().enumerate() {
+        run += 1;
+        let smallest = place <= before[i] && place <= after[i];
+        let end = run >= MAX_ACTIONS || (run >= MIN_ACTIONS && smallest);
+        if end {
+            run = 0;
+        }
+        ends.push(end);
+    }
+    ends
+}
+
+/// For each value, the smallest of it and the [`REACH`] before it.
+fn window_minima(values: impl Iterator<Item = u64>) -> Vec<u64> {
+    // Indices of increasing values, the front the smallest in reach.
+    let mut queue: std::collections::VecDeque<(usize, u64)> = std::collections::VecDeque::new();
+    let mut minima = Vec::new();
+    for (i, v) in values.enumerate() {
+        while queue.back().is_some_and(|&(_, b)| b >= v) {
+            queue.pop_back();
+        }
+        queue.push_back((i, v));
+        while queue.front().is_some_and(|&(j, _)| j + REACH < i) {
+            queue.pop_front();
+        }
+        minima.push(queue.front().map_or(v, |&(_, m)| m));
+    }
+    minima
 }
 
 /// The hashes of the code of the action nodes seen lately, by address.
@@ -323,6 +386,43 @@ mod tests {
                 .iter()
                 .all(|&n| n as usize >= MIN_ACTIONS)
         );
+    }
+
+    /// A program of a few repeated blocks has only a few hashes, maybe no
+    /// one-in-32 cut among them: it is still cut by its content, so
+    /// deleting one block keeps the runs after it.
+    #[test]
+    fn repeated_blocks_are_cut_by_their_content() {
+        let block = |i: usize| {
+            format!(
+                "  [ // block {i}\n    jaw <in=0.05,value=0.3{}>;\n    blink;\n  ]\n",
+                i % 7
+            )
+        };
+        let text: String = std::iter::once("main {\n".to_string())
+            .chain((0..3000).map(block))
+            .chain(std::iter::once("}\n".to_string()))
+            .collect();
+        let before = split_main(&main_of(&text)).expect("actions");
+        let sizes: Vec<usize> = before
+            .pieces
+            .iter()
+            .map(|p| p.green.children().filter(|c| c.as_node().is_some()).count())
+            .collect();
+        assert!(sizes.iter().all(|&n| n < MAX_ACTIONS), "{sizes:?}");
+        let start = text.find("  [ // block 1500\n").unwrap();
+        let end = text.find("  [ // block 1501\n").unwrap();
+        let edited = format!("{}{}", &text[..start], &text[end..]);
+        let after = split_main(&main_of(&edited)).expect("actions");
+        let hashes = |s: &Split| {
+            s.pieces
+                .iter()
+                .map(|p| code_hash(&p.green))
+                .collect::<Vec<_>>()
+        };
+        let (a, b) = (hashes(&before), hashes(&after));
+        let same = a.iter().filter(|h| b.contains(h)).count();
+        assert!(same + 3 >= a.len(), "{same} of {} runs kept", a.len());
     }
 
     #[test]
