@@ -103,8 +103,15 @@ pub struct ItemTree {
     /// The number of items before the parts.
     top_level: usize,
     parts: Vec<ItemId>,
+    /// The hash of each part's elements' identities, in source order.
+    part_hashes: Vec<u64>,
     by_key: std::collections::HashMap<ItemKey, usize>,
 }
+
+/// Which key (its `nth`) each of `main`'s parts had, with the hash of its
+/// elements' identities: what [`ItemTree::after`] gives the same keys
+/// again.
+pub type PartSlots = Vec<(u64, u32)>;
 
 fn kind_of(raw: rowan::SyntaxKind) -> SyntaxKind {
     SyntaxKind::from_raw(raw.0).unwrap_or(ERROR)
@@ -118,10 +125,45 @@ fn name_of(node: &rowan::GreenNodeData) -> Option<Name> {
     })
 }
 
+/// The `nth` of each part of identity hashes `hashes`: the key of an
+/// earlier part of the same elements (the first one left, in order),
+/// else the smallest left free.
+fn part_slots(hashes: impl Iterator<Item = u64>, previous: &[(u64, u32)]) -> Vec<u32> {
+    let mut by_hash: std::collections::HashMap<u64, std::collections::VecDeque<u32>> =
+        std::collections::HashMap::new();
+    for &(hash, nth) in previous {
+        by_hash.entry(hash).or_default().push_back(nth);
+    }
+    let mut slots: Vec<Option<u32>> = hashes
+        .map(|hash| by_hash.get_mut(&hash).and_then(|q| q.pop_front()))
+        .collect();
+    let taken: std::collections::HashSet<u32> = slots.iter().flatten().copied().collect();
+    let mut free = (0u32..).filter(|n| !taken.contains(n));
+    for slot in &mut slots {
+        if slot.is_none() {
+            *slot = free.next();
+        }
+    }
+    slots.into_iter().flatten().collect()
+}
+
 impl ItemTree {
     /// The items of the file whose root is `root`, read from the green
-    /// tree without building cursors.
+    /// tree without building cursors; `main`'s parts are keyed by their
+    /// place.
     pub fn new(root: &SyntaxNode) -> ItemTree {
+        ItemTree::after(root, &[])
+    }
+
+    /// The items of `root` after an edit of a tree whose parts had the
+    /// keys `previous` ([`ItemTree::part_slots`]): a part made of the same
+    /// elements as an earlier part (the subtrees an incremental reparse
+    /// shared, recognised by address) keeps that part's key, so that a cut
+    /// made or removed by the edit renumbers no part after it (their
+    /// memos are found again); the other parts take the smallest keys
+    /// left free. The keys are identities only: nothing but the memos
+    /// depends on them, and a wrong match costs only a re-run.
+    pub fn after(root: &SyntaxNode, previous: &[(u64, u32)]) -> ItemTree {
         let mut tree = ItemTree::default();
         let mut seen = Seen::new();
         let mut pieces = None;
@@ -160,22 +202,32 @@ impl ItemTree {
         // The parts come after every other item, so that an edit of
         // `main` does not renumber the definitions.
         tree.top_level = tree.items.len();
-        for (main_offset, piece) in pieces
-            .into_iter()
-            .flat_map(|(o, p)| p.into_iter().map(move |p| (o, p)))
-        {
+        let Some((main_offset, pieces)) = pieces else {
+            return tree;
+        };
+        let slots = part_slots(pieces.iter().map(|p| p.hash), previous);
+        for (piece, nth) in pieces.into_iter().zip(slots) {
             let len = u32::from(piece.green.text_len());
-            let part = tree.push(
-                &mut seen,
-                ItemKind::Part,
-                None,
-                piece.green,
-                main_offset + piece.offset,
-                len,
-            );
+            let key = ItemKey {
+                kind: ItemKind::Part,
+                name: None,
+                nth,
+            };
+            let part = tree.push_keyed(key, piece.green, main_offset + piece.offset, len);
             tree.parts.push(part);
+            tree.part_hashes.push(piece.hash);
         }
         tree
+    }
+
+    /// The key (`nth`) of each part with the hash of its elements'
+    /// identities, for [`ItemTree::after`].
+    pub fn part_slots(&self) -> PartSlots {
+        self.parts
+            .iter()
+            .zip(&self.part_hashes)
+            .map(|(&p, &hash)| (hash, self[p].key.nth))
+            .collect()
     }
 
     /// Adds an item, keyed by its kind, name and place among those.
@@ -195,6 +247,11 @@ impl ItemTree {
             nth: *nth,
         };
         *nth += 1;
+        self.push_keyed(key, green, offset, len)
+    }
+
+    /// Adds an item with its key.
+    fn push_keyed(&mut self, key: ItemKey, green: GreenNode, offset: u32, len: u32) -> ItemId {
         let id = item_id(self.items.len());
         self.by_key.insert(key.clone(), self.items.len());
         self.items.push(Item {
@@ -317,6 +374,21 @@ pub fn item_index(id: ItemId) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Parts made of earlier parts' elements keep their keys; new ones
+    /// take the keys left free, then new keys.
+    #[test]
+    fn parts_keep_their_keys_across_cuts() {
+        let previous = [(10, 0), (11, 1), (12, 2), (13, 3)];
+        // Part 1 split in two: its key is free again, the other half is new.
+        let split = part_slots([10, 20, 21, 12, 13].into_iter(), &previous);
+        assert_eq!(split, [0, 1, 4, 2, 3]);
+        // Parts 1 and 2 merged: one key left unused.
+        let merged = part_slots([10, 30, 13].into_iter(), &previous);
+        assert_eq!(merged, [0, 1, 3]);
+        // Without a previous tree, keys by place.
+        assert_eq!(part_slots([5, 6, 7].into_iter(), &[]), [0, 1, 2]);
+    }
 
     #[test]
     fn items_are_named_definitions_and_the_first_main() {

@@ -48,7 +48,7 @@ pub use diagnostic::{
     Code, Diagnostic, Fix, NodeDiagnostic, NodePart, ParamFill, Related, Severity,
 };
 pub use files::{FsLoader, LoadError, ProfileLoader, ProjectLoader, ReadError, ReadPolicy};
-pub use item::{Item, ItemId, ItemKey, ItemKind, ItemTree};
+pub use item::{Item, ItemId, ItemKey, ItemKind, ItemTree, PartSlots};
 pub use lines::LineIndex;
 pub use lower::{ItemBody, ItemSourceMap, LoweredItem, NodeId};
 pub use mimic_syntax::number::Decimal;

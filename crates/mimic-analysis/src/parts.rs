@@ -54,6 +54,9 @@ pub(crate) struct Piece {
     pub(crate) green: GreenNode,
     /// Its byte offset from `main`'s start.
     pub(crate) offset: u32,
+    /// The hash of its elements' identities (their addresses): equal for
+    /// the same run of a tree whose reparse left it untouched.
+    pub(crate) hash: u64,
 }
 
 /// `main` cut into its skeleton and its runs.
@@ -171,9 +174,18 @@ fn cut(elements: &[Element], kind: rowan::SyntaxKind, mut offset: u32) -> Vec<Pi
     let mut run_offset = offset;
     let mut action = 0usize;
     let mut close = |run: &mut Vec<Element>, start: u32| {
+        let mut identity = FxHasher::default();
+        for element in run.iter() {
+            let address = match element {
+                NodeOrToken::Node(n) => std::ptr::from_ref::<GreenNodeData>(n) as usize,
+                NodeOrToken::Token(t) => std::ptr::from_ref::<rowan::GreenTokenData>(t) as usize,
+            };
+            address.hash(&mut identity);
+        }
         pieces.push(Piece {
             green: GreenNode::new(kind, run.drain(..)),
             offset: start,
+            hash: identity.finish(),
         });
     };
     for element in elements {

@@ -134,8 +134,10 @@ impl AnalysisHost {
         let id = file.id(&self.db);
         self.open.insert(id);
         if file.text(&self.db).as_deref() != Some(&*text) {
+            let parts = self.part_slots(file);
             file.set_text(&mut self.db).to(Some(text));
             file.set_reparsed(&mut self.db).to(None);
+            file.set_previous_parts(&mut self.db).to(parts);
         }
         self.set_unread(file, None);
         self.update_links(file);
@@ -170,13 +172,23 @@ impl AnalysisHost {
             }
         }
         if file.text(&self.db).as_deref() != Some(text.as_str()) {
+            let parts = self.part_slots(file);
             file.set_text(&mut self.db).to(Some(Arc::from(text)));
             file.set_reparsed(&mut self.db).to(parse);
+            file.set_previous_parts(&mut self.db).to(parts);
         }
         self.set_unread(file, None);
         self.update_links(file);
         self.run_reads();
         id
+    }
+
+    /// The keys of a program's parts now, for its next text.
+    fn part_slots(&self, file: SourceFile) -> Arc<mimic_analysis::PartSlots> {
+        if file_kind(file.path(&self.db)) != FileKind::Program {
+            return Arc::default();
+        }
+        Arc::new(crate::semantics::item_tree(&self.db, file).part_slots())
     }
 
     /// The document was closed: from now on its contents come from disk
@@ -343,7 +355,16 @@ impl AnalysisHost {
         let id = FileId(self.files.len() as u32);
         let links = Arc::new(Links::default());
         let unread = Some(Unread::NotRead);
-        let file = SourceFile::new(&self.db, id, path.clone(), None, links, None, unread);
+        let file = SourceFile::new(
+            &self.db,
+            id,
+            path.clone(),
+            None,
+            links,
+            None,
+            Arc::default(),
+            unread,
+        );
         Arc::make_mut(&mut self.files).push(file);
         self.by_path.insert(path.clone(), file);
         // An expression file is checked against the profile of its own

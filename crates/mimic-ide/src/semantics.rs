@@ -1,8 +1,8 @@
 //! The item queries: each definition, `main` and each of `main`'s parts
 //! (runs of the actions of its group, [`mimic_analysis::parts`]) is
 //! lowered and laid out on its own, memoised per item (keyed by the file
-//! and the item's [`ItemKey`]; a part's key is its place among the parts),
-//! so that an edit re-runs what it touches:
+//! and the item's [`ItemKey`]; a part keeps its key while its elements
+//! do, [`ItemTree::after`]), so that an edit re-runs what it touches:
 //!
 //! ```text
 //! parse ─▶ item_tree ─┬▶ item_keys                              (changes when the number of parts does)
@@ -23,11 +23,12 @@
 //! previous one, so a result that did not change stops the re-runs there.
 //! An edit inside `main` changes the tree of the part it lies in: that
 //! part is lowered and laid out again, the others compare equal (the cuts
-//! depend on the content, so they stay where they were unless the edit
-//! makes or removes one, which renumbers the parts after it); `main`'s
+//! depend on the content, so they stay where they were but near the
+//! edit, and the parts after a cut made or removed keep their keys); `main`'s
 //! own lowering and layout re-run only when an alignment or a summary of
-//! a part's action changed. The keys do not change with the parts' text,
-//! so editing creates no new memos: memory stays what the file needs.
+//! a part's action changed. A key freed by a merge is taken by the next
+//! new part, so editing creates no new memos: memory stays what the file
+//! needs.
 
 use std::collections::BTreeSet;
 use std::sync::Arc;
@@ -57,7 +58,10 @@ pub(crate) fn item_tree(db: &dyn salsa::Database, file: SourceFile) -> Arc<ItemT
     if file_kind(file.path(db)) != FileKind::Program {
         return Arc::new(ItemTree::default());
     }
-    Arc::new(ItemTree::new(&parse(db, file).syntax_node()))
+    Arc::new(ItemTree::after(
+        &parse(db, file).syntax_node(),
+        &file.previous_parts(db),
+    ))
 }
 
 /// The keys of the items, in source order.

@@ -293,6 +293,55 @@ fn an_edit_inside_a_long_main_relowers_one_part() {
     );
 }
 
+/// An edit that makes or removes a cut between `main`'s parts keeps the
+/// other parts' keys: only the parts around it and `main` are lowered
+/// (with keys by place, every part after it would be).
+#[test]
+fn an_edit_that_adds_a_part_relowers_only_its_neighbours() {
+    let mut text = long_main(900);
+    let mut host = AnalysisHost::new();
+    let path = PathBuf::from("/mimic-host-test/cuts.mimic");
+    let file = host.set_file_text(&path, Arc::from(text.as_str()));
+    assert!(host.snapshot().diagnostics(file).unwrap().is_empty());
+    host.set_query_logging(true);
+    let parts = |t: &str| {
+        mimic_analysis::ItemTree::new(&mimic_syntax::parse(t).syntax_node())
+            .parts()
+            .len()
+    };
+    let before = parts(&text);
+    assert!(before > 10, "{before} parts");
+    // Digits typed into numbers in the first half that change the
+    // number of parts.
+    let mut found = Vec::new();
+    let numbers: Vec<usize> = text.match_indices("0.").map(|(i, _)| i + 2).collect();
+    'search: for &at in numbers[..numbers.len() / 2].iter().step_by(7) {
+        for digit in ["1", "4", "7"] {
+            let mut typed = text.clone();
+            typed.insert_str(at, digit);
+            if parts(&typed) != before {
+                found.push((at, digit));
+                if found.len() == 3 {
+                    break 'search;
+                }
+            }
+        }
+    }
+    assert!(!found.is_empty(), "no digit changes the number of parts");
+    for (at, digit) in found {
+        for (range, new_text) in [(at..at, digit), (at..at + 1, "")] {
+            let count = after_incremental_edit(&mut host, &path, file, &mut text, range, new_text);
+            // The runs around the edit (a cut made, a neighbour's moved)
+            // and `main`, whose skeleton has one stand-in more or less.
+            assert!(
+                count("lower_item(") <= 4,
+                "{} lowered",
+                count("lower_item(")
+            );
+        }
+    }
+}
+
 #[test]
 fn expression_files_come_from_disk_and_the_watcher() {
     let dir = temp_dir("watcher");
