@@ -7,9 +7,9 @@
 //! queries ([`world`]), debounced diagnostics ([`diagnostics`]), commands
 //! ([`commands`], on the program of [`recent`] when they name none),
 //! progress ([`progress`]), the workspace folder ([`workspace`]), log
-//! texts ([`messages`]), the `LanguageServer` glue ([`server`]) and the
+//! texts ([`messages`]), the `LanguageServer` glue ([`server`]), the
 //! input's framing and validation before tower-lsp-server sees it
-//! ([`transport`]).
+//! ([`transport`]) and the answers written past it ([`direct`]).
 
 pub mod cache;
 pub mod capabilities;
@@ -17,6 +17,7 @@ pub mod commands;
 pub mod config;
 pub mod convert;
 pub mod diagnostics;
+pub mod direct;
 pub mod disk_reads;
 pub mod documents;
 pub mod memory;
@@ -199,6 +200,7 @@ where
         inner: service,
         shared: shared.clone(),
         exit: exit.clone(),
+        out: out.clone(),
     };
     let mut lsp = tokio::spawn(Server::new(lsp_input, lsp_output, socket).serve(service));
     let writer = tokio::spawn(write_output(output, out_rx, log.clone()));
@@ -315,18 +317,28 @@ async fn write_output<O: tokio::io::AsyncWrite + Unpin>(
 }
 
 /// Sees `shutdown` and `exit` as they arrive (before tower-lsp-server's own
-/// layers, which cancel pending requests on `exit`).
+/// layers, which cancel pending requests on `exit`), and answers the
+/// requests of [`direct`] itself.
 struct Watch<S> {
     inner: S,
     shared: Arc<world::Shared>,
     /// Set when `exit` arrives.
     exit: Arc<AtomicBool>,
+    /// The writer's queue, for the answers of [`direct`].
+    out: tokio::sync::mpsc::Sender<Vec<u8>>,
 }
 
-impl<S: tower_service::Service<Request>> tower_service::Service<Request> for Watch<S> {
+/// The future of a request through [`Watch`].
+type WatchFuture<R, E> = std::pin::Pin<Box<dyn Future<Output = Result<R, E>> + Send>>;
+
+impl<S> tower_service::Service<Request> for Watch<S>
+where
+    S: tower_service::Service<Request, Response = Option<tower_lsp_server::jsonrpc::Response>>,
+    S::Future: Send + 'static,
+{
     type Response = S::Response;
     type Error = S::Error;
-    type Future = S::Future;
+    type Future = WatchFuture<S::Response, S::Error>;
 
     fn poll_ready(&mut self, cx: &mut Context<'_>) -> Poll<Result<(), Self::Error>> {
         self.inner.poll_ready(cx)
@@ -341,7 +353,17 @@ impl<S: tower_service::Service<Request>> tower_service::Service<Request> for Wat
             }
             _ => {}
         }
-        self.inner.call(req)
+        if let Some((id, uri)) = direct::takes(&self.shared, &req) {
+            let (shared, out) = (self.shared.clone(), self.out.clone());
+            return Box::pin(async move {
+                for body in direct::code_lens(shared, id, uri).await {
+                    // A closed queue: the client is gone.
+                    let _ = out.send(body).await;
+                }
+                Ok(None)
+            });
+        }
+        Box::pin(self.inner.call(req))
     }
 }
 

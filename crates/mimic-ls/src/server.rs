@@ -385,22 +385,11 @@ impl LanguageServer for Server {
     }
 
     async fn code_lens(&self, params: CodeLensParams) -> Result<Option<Vec<CodeLens>>> {
+        // Requests on open documents are answered by `crate::direct`;
+        // this answers the others (a document closed meanwhile).
         let shared = self.shared.clone();
         let r = self.query("codeLens", &params.text_document.uri, move |cx| {
-            if let Some(lenses) = shared.cache.lenses(&cx.uri, cx.revision) {
-                return Ok(lenses);
-            }
-            let lenses = cx.snap.code_lenses(cx.file)?;
-            let lenses: Arc<Vec<CodeLens>> = Arc::new(
-                lenses
-                    .iter()
-                    .map(|l| convert::code_lens(&cx.index, l, &cx.uri, cx.enc))
-                    .collect(),
-            );
-            shared
-                .cache
-                .store_lenses(&cx.uri, cx.revision, lenses.clone());
-            Ok(lenses)
+            crate::direct::lenses_of(&shared, cx)
         });
         Ok(r.await?.map(Arc::unwrap_or_clone))
     }

@@ -434,3 +434,90 @@ fn signature_help_links_workspace_symbols_and_code_links() {
     );
     assert!(c.shutdown().success());
 }
+
+/// Code lenses are written past tower-lsp-server for open documents
+/// (`mimic_ls::direct`); every other case keeps the protocol's answers.
+#[test]
+fn code_lens_answers_in_every_state() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut c = Client::spawn(server_binary());
+    let lens_of = |uri: &str| json!({ "textDocument": { "uri": uri } });
+    let early = c
+        .request("textDocument/codeLens", lens_of("file:///nowhere.mimic"))
+        .expect_err("not initialised");
+    assert_eq!(early["code"], -32002, "{early}");
+    c.initialize(false, Value::Null);
+    let text = "def b [ jaw <in=1, value=1>; ]\nmain {\n  b;\n  [ jaw <in=2, value=0.5>; ]\n}\n";
+    let uri = open_text(&mut c, dir.path(), "p.mimic", text);
+    let lenses = c.call("textDocument/codeLens", lens_of(&uri));
+    let titles: Vec<&str> = lenses
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|l| l["command"]["title"].as_str())
+        .collect();
+    assert_eq!(
+        titles,
+        [
+            "def b · 1 use · parallel · 0 s → 1 s (1 s)",
+            "main · 3 s · ▶ preview",
+            "parallel · 1 s → 3 s (2 s)"
+        ],
+        "{lenses}"
+    );
+    assert_eq!(
+        lenses[1]["range"]["start"],
+        json!({ "line": 1, "character": 0 })
+    );
+    // A document that is not open has none.
+    let closed = c.call(
+        "textDocument/codeLens",
+        lens_of(&file_uri(&dir.path().join("other.mimic"))),
+    );
+    assert_eq!(closed, Value::Null);
+    // Parameters that are not a CodeLensParams: tower-lsp-server's error.
+    let bad = c
+        .request("textDocument/codeLens", json!({ "textDocument": 7 }))
+        .expect_err("invalid params");
+    assert_eq!(bad["code"], -32602, "{bad}");
+    c.call("shutdown", Value::Null);
+    let late = c
+        .request("textDocument/codeLens", lens_of(&uri))
+        .expect_err("after shutdown");
+    assert_eq!(late["code"], -32600, "{late}");
+    c.notify("exit", Value::Null);
+}
+
+#[test]
+fn a_panicking_code_lens_request_is_answered_and_logged() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut c = Client::spawn_with_env(server_binary(), &[("MIMIC_LS_TEST_PANIC", "codeLens")]);
+    c.initialize(false, Value::Null);
+    let uri = open_text(
+        &mut c,
+        dir.path(),
+        "p.mimic",
+        "main { [ jaw <in=1,value=1>; ] }\n",
+    );
+    let err = c
+        .request(
+            "textDocument/codeLens",
+            json!({ "textDocument": { "uri": uri } }),
+        )
+        .expect_err("codeLens panics");
+    assert_eq!(err["code"], -32603, "{err}");
+    assert!(
+        err["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("codeLens")),
+        "{err}"
+    );
+    c.wait_for("window/logMessage", |p| {
+        p["type"] == 1
+            && p["message"].as_str().is_some_and(|m| {
+                m.contains("codeLens panicked") && m.contains("MIMIC_LS_TEST_PANIC")
+            })
+    });
+    assert!(errors(&c.diagnostics(&uri, Some(1))).is_empty());
+    assert!(c.shutdown().success());
+}
