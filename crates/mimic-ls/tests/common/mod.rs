@@ -36,8 +36,10 @@ pub struct Client {
     pub stderr: Arc<Mutex<String>>,
 }
 
-/// Reads one `Content-Length` framed message.
-fn read_message(r: &mut impl BufRead) -> Option<Value> {
+/// Reads one `Content-Length` framed message: the instant its last byte
+/// arrived (so that a latency is the server's, not this client's JSON
+/// parse), and the message.
+fn read_message(r: &mut impl BufRead) -> Option<(Instant, Value)> {
     let mut len = None;
     loop {
         let mut line = String::new();
@@ -54,7 +56,8 @@ fn read_message(r: &mut impl BufRead) -> Option<Value> {
     }
     let mut body = vec![0; len?];
     r.read_exact(&mut body).ok()?;
-    serde_json::from_slice(&body).ok()
+    let arrived = Instant::now();
+    Some((arrived, serde_json::from_slice(&body).ok()?))
 }
 
 /// The server binary of this build.
@@ -88,8 +91,8 @@ impl Client {
         let (tx, rx) = channel();
         std::thread::spawn(move || {
             let mut r = BufReader::new(stdout);
-            while let Some(msg) = read_message(&mut r) {
-                if tx.send((Instant::now(), msg)).is_err() {
+            while let Some((arrived, msg)) = read_message(&mut r) {
+                if tx.send((arrived, msg)).is_err() {
                     break;
                 }
             }
