@@ -133,15 +133,14 @@ pub fn resolve_program(
     });
     if let Some(program) = &mut timed.program {
         timed.connect = crate::connect::resolve_levels(program, &|p| config.parameter_info(p).rest);
-        for action in &program.actions {
-            // Looked up before inserting: most actions' parameters are
-            // there already, and the key would be cloned for nothing.
-            if !program.parameters.contains_key(&action.parameter) {
-                program.parameters.insert(
-                    action.parameter.clone(),
-                    config.parameter_info(&action.parameter),
-                );
-            }
+        let acting: Vec<Name> = program
+            .actions_by_parameter()
+            .into_iter()
+            .map(|(name, _)| name.clone())
+            .collect();
+        for name in acting {
+            let info = config.parameter_info(&name);
+            program.parameters.entry(name).or_insert(info);
         }
     }
     timed

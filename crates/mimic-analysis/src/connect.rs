@@ -7,12 +7,8 @@
 //! fade-in is flat at its value), and the connecting fade holds the level
 //! until the next action activates.
 
-use std::collections::HashMap;
-
-use rustc_hash::FxBuildHasher;
-
 use crate::diagnostic::{Code, NodeDiagnostic};
-use crate::resolved::{Curve, Name, ResolvedProgram};
+use crate::resolved::{Curve, ResolvedProgram};
 use crate::time::Time;
 
 /// Fills in start and end levels, connect targets and active intervals;
@@ -23,16 +19,24 @@ pub fn resolve_levels(
 ) -> Vec<NodeDiagnostic> {
     let mut diagnostics = Vec::new();
     let activations: Vec<Time> = program.actions.iter().map(|a| a.activation()).collect();
-    let mut by_parameter: HashMap<&str, Vec<usize>, FxBuildHasher> = HashMap::default();
-    for (i, action) in program.actions.iter().enumerate() {
-        if action.duration() > Time::ZERO {
-            by_parameter.entry(&action.parameter).or_default().push(i);
+    let groups = program.actions_by_parameter();
+    // Each action's group; the candidates of each group: its actions of
+    // non-zero duration by activation (stable, so ties stay in index order).
+    let mut group_of = vec![0usize; program.actions.len()];
+    let mut candidates: Vec<Vec<usize>> = Vec::with_capacity(groups.len());
+    for (group, (_, ids)) in groups.iter().enumerate() {
+        let mut group_candidates = Vec::with_capacity(ids.len());
+        for &i in ids {
+            group_of[i] = group;
+            if program.actions[i].duration() > Time::ZERO {
+                group_candidates.push(i);
+            }
         }
+        group_candidates.sort_by_key(|&i| activations[i]);
+        candidates.push(group_candidates);
     }
-    for candidates in by_parameter.values_mut() {
-        // Stable, and pushed in index order: ties stay in index order.
-        candidates.sort_by_key(|&i| activations[i]);
-    }
+    let rests: Vec<f64> = groups.iter().map(|(name, _)| rest_of(name)).collect();
+    drop(groups);
     let mut targets = vec![false; program.actions.len()];
     let mut nexts: Vec<Option<usize>> = vec![None; program.actions.len()];
     for (i, action) in program.actions.iter().enumerate() {
@@ -46,9 +50,7 @@ pub fn resolve_levels(
             continue;
         };
         let after = action.start.saturating_add(*fade_in).saturating_add(*hold);
-        let candidates = by_parameter
-            .get(&*action.parameter)
-            .map_or(&[][..], Vec::as_slice);
+        let candidates = candidates[group_of[i]].as_slice();
         let first = candidates.partition_point(|&c| activations[c] < after);
         let next = candidates[first..].iter().copied().find(|&c| c != i);
         match next {
@@ -73,16 +75,8 @@ pub fn resolve_levels(
         }
     }
     let start_levels: Vec<f64> = program.actions.iter().map(|a| a.start_level()).collect();
-    let mut rests: HashMap<Name, f64, FxBuildHasher> = HashMap::default();
     for (i, action) in program.actions.iter_mut().enumerate() {
-        let rest = match rests.get(&action.parameter) {
-            Some(&rest) => rest,
-            None => {
-                let rest = rest_of(&action.parameter);
-                rests.insert(action.parameter.clone(), rest);
-                rest
-            }
-        };
+        let rest = rests[group_of[i]];
         let duration = action.duration();
         let start = action.start;
         action.active = match &mut action.curve {

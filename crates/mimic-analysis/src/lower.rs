@@ -63,6 +63,7 @@ pub fn lower_item(
         cx,
         tokens,
         cursor: 0,
+        parameters: Default::default(),
         out: Parts::default(),
     };
     match kind {
@@ -130,6 +131,9 @@ struct Lowerer<'a> {
     tokens: &'a TokenTable,
     /// The first token of the last node anchored (nodes come in pre-order).
     cursor: usize,
+    /// The parameter names met, one shared string each (see
+    /// [`crate::ResolvedProgram::actions_by_parameter`]).
+    parameters: std::collections::HashSet<Name, rustc_hash::FxBuildHasher>,
     out: Parts,
 }
 
@@ -402,7 +406,16 @@ impl Lowerer<'_> {
         let text = name.text();
         let config = self.cx.config;
         if config.is_parameter(text) {
-            return Some(text.into());
+            // The profile's own string, else this item's.
+            if let Some((known, _)) = config.parameters.get_key_value(text) {
+                return Some(known.clone());
+            }
+            if let Some(seen) = self.parameters.get(text) {
+                return Some(seen.clone());
+            }
+            let name = Name::from(text);
+            self.parameters.insert(name.clone());
+            return Some(name);
         }
         let candidates = config
             .parameters

@@ -129,10 +129,7 @@ fn estimate(
 
 /// The diagnostics of compiling `program`, computed as cheaply as possible.
 pub fn check_program(program: &ResolvedProgram, options: &Options) -> Vec<TrackDiagnostic> {
-    let mut members: BTreeMap<&Name, Vec<usize>> = BTreeMap::new();
-    for (i, action) in program.actions.iter().enumerate() {
-        members.entry(&action.parameter).or_default().push(i);
-    }
+    let members: BTreeMap<&Name, Vec<usize>> = program.actions_by_parameter().into_iter().collect();
     // The cheap bound first: most programs are far below the limit.
     let bound: f64 = members
         .values()
