@@ -6,7 +6,7 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match mimic_ls::parse_args(&args) {
         Ok(mimic_ls::Cli::Stdio) => {
-            mimic_ls::memory::limit_arenas();
+            mimic_ls::memory::configure_heap();
             mimic_ls::run_stdio()
         }
         Ok(mimic_ls::Cli::Version) => {
