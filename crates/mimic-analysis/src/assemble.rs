@@ -132,13 +132,14 @@ pub fn resolve_program(
         levels: &levels,
     });
     if let Some(program) = &mut timed.program {
-        timed.connect = crate::connect::resolve_levels(program, &|p| config.parameter_info(p).rest);
-        let acting: Vec<Name> = program
+        let groups: Vec<(Name, Vec<usize>)> = program
             .actions_by_parameter()
             .into_iter()
-            .map(|(name, _)| name.clone())
+            .map(|(name, ids)| (name.clone(), ids))
             .collect();
-        for name in acting {
+        timed.connect =
+            crate::connect::resolve_levels(program, &groups, &|p| config.parameter_info(p).rest);
+        for (name, _) in groups {
             let info = config.parameter_info(&name);
             program.parameters.entry(name).or_insert(info);
         }

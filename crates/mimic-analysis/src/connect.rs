@@ -8,18 +8,19 @@
 //! until the next action activates.
 
 use crate::diagnostic::{Code, NodeDiagnostic};
-use crate::resolved::{Curve, ResolvedProgram};
+use crate::resolved::{Curve, Name, ResolvedProgram};
 use crate::time::Time;
 
 /// Fills in start and end levels, connect targets and active intervals;
-/// warns about connects without a next action.
+/// warns about connects without a next action. `groups` are the actions
+/// of each parameter ([`ResolvedProgram::actions_by_parameter`]).
 pub fn resolve_levels(
     program: &mut ResolvedProgram,
+    groups: &[(Name, Vec<usize>)],
     rest_of: &dyn Fn(&str) -> f64,
 ) -> Vec<NodeDiagnostic> {
     let mut diagnostics = Vec::new();
     let activations: Vec<Time> = program.actions.iter().map(|a| a.activation()).collect();
-    let groups = program.actions_by_parameter();
     // Each action's group; the candidates of each group: its actions of
     // non-zero duration by activation (stable, so ties stay in index order).
     let mut group_of = vec![0usize; program.actions.len()];
@@ -36,7 +37,6 @@ pub fn resolve_levels(
         candidates.push(group_candidates);
     }
     let rests: Vec<f64> = groups.iter().map(|(name, _)| rest_of(name)).collect();
-    drop(groups);
     let mut targets = vec![false; program.actions.len()];
     let mut nexts: Vec<Option<usize>> = vec![None; program.actions.len()];
     for (i, action) in program.actions.iter().enumerate() {
