@@ -374,30 +374,36 @@ mod tests {
         let end = start + text[start..].find('\n').unwrap() + 1;
         let edited = format!("{}{}", &text[..start], &text[end..]);
         let after = split_main(&main_of(&edited)).expect("actions");
+        let (same, all) = runs_kept(&before, &after);
+        assert!(
+            same + 3 >= all,
+            "{same} of {all} runs kept after deleting one action"
+        );
+        let sizes = action_counts(&before);
+        assert!(sizes.iter().all(|&n| n <= MAX_ACTIONS));
+        assert!(sizes[..sizes.len() - 1].iter().all(|&n| n >= MIN_ACTIONS));
+    }
+
+    /// How many runs of `before` have the code of a run of `after`, and
+    /// how many runs `before` has.
+    fn runs_kept(before: &Split, after: &Split) -> (usize, usize) {
         let hashes = |s: &Split| {
             s.pieces
                 .iter()
                 .map(|p| code_hash(&p.green))
                 .collect::<Vec<_>>()
         };
-        let (a, b) = (hashes(&before), hashes(&after));
-        let same = a.iter().filter(|h| b.contains(h)).count();
-        assert!(
-            same + 3 >= a.len(),
-            "{same} of {} runs kept after deleting one action",
-            a.len()
-        );
-        let sizes: Vec<u32> = before
+        let (a, b) = (hashes(before), hashes(after));
+        (a.iter().filter(|h| b.contains(h)).count(), a.len())
+    }
+
+    /// The number of actions of each run.
+    fn action_counts(split: &Split) -> Vec<usize> {
+        split
             .pieces
             .iter()
-            .map(|p| p.green.children().filter(|c| c.as_node().is_some()).count() as u32)
-            .collect();
-        assert!(sizes.iter().all(|&n| n as usize <= MAX_ACTIONS));
-        assert!(
-            sizes[..sizes.len() - 1]
-                .iter()
-                .all(|&n| n as usize >= MIN_ACTIONS)
-        );
+            .map(|p| p.green.children().filter(|c| c.as_node().is_some()).count())
+            .collect()
     }
 
     /// A program of a few repeated blocks has only a few hashes, maybe no
@@ -416,25 +422,14 @@ mod tests {
             .chain(std::iter::once("}\n".to_string()))
             .collect();
         let before = split_main(&main_of(&text)).expect("actions");
-        let sizes: Vec<usize> = before
-            .pieces
-            .iter()
-            .map(|p| p.green.children().filter(|c| c.as_node().is_some()).count())
-            .collect();
+        let sizes = action_counts(&before);
         assert!(sizes.iter().all(|&n| n < MAX_ACTIONS), "{sizes:?}");
         let start = text.find("  [ // block 1500\n").unwrap();
         let end = text.find("  [ // block 1501\n").unwrap();
         let edited = format!("{}{}", &text[..start], &text[end..]);
         let after = split_main(&main_of(&edited)).expect("actions");
-        let hashes = |s: &Split| {
-            s.pieces
-                .iter()
-                .map(|p| code_hash(&p.green))
-                .collect::<Vec<_>>()
-        };
-        let (a, b) = (hashes(&before), hashes(&after));
-        let same = a.iter().filter(|h| b.contains(h)).count();
-        assert!(same + 3 >= a.len(), "{same} of {} runs kept", a.len());
+        let (same, all) = runs_kept(&before, &after);
+        assert!(same + 3 >= all, "{same} of {all} runs kept");
     }
 
     #[test]

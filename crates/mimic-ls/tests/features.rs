@@ -219,37 +219,55 @@ fn quick_fix_for_unknown_name() {
     assert!(c.shutdown().success());
 }
 
-#[test]
-fn a_panicking_request_is_answered_and_logged() {
+/// Starts a server whose `method` queries panic (`MIMIC_LS_TEST_PANIC`),
+/// asks it `method` on a small program and checks the answer and the log
+/// line; the server goes on.
+fn panicking_request_is_answered_and_logged(method: &str, what: &str, params: fn(&str) -> Value) {
     let dir = tempfile::tempdir().expect("tempdir");
-    let mut c = Client::spawn_with_env(server_binary(), &[("MIMIC_LS_TEST_PANIC", "hover")]);
+    let mut c = Client::spawn_with_env(server_binary(), &[("MIMIC_LS_TEST_PANIC", what)]);
     c.initialize(false, Value::Null);
     let uri = open_text(
         &mut c,
         dir.path(),
         "p.mimic",
-        "main { jaw <in=1,value=1>; }\n",
+        "main { [ jaw <in=1,value=1>; ] }\n",
     );
     let err = c
-        .request("textDocument/hover", at(&uri, (0, 8)))
-        .expect_err("hover panics");
+        .request(method, params(&uri))
+        .expect_err("the query panics");
     assert_eq!(err["code"], -32603, "{err}");
-    let log = c.wait_for("window/logMessage", |p| {
+    assert!(
+        err["message"].as_str().is_some_and(|m| m.contains(what)),
+        "{err}"
+    );
+    let panicked = format!("{what} panicked");
+    c.wait_for("window/logMessage", |p| {
         p["type"] == 1
             && p["message"]
                 .as_str()
-                .is_some_and(|m| m.contains("hover panicked"))
+                .is_some_and(|m| m.contains(&panicked) && m.contains("MIMIC_LS_TEST_PANIC"))
     });
-    assert!(
-        log["message"]
-            .as_str()
-            .is_some_and(|m| m.contains("MIMIC_LS_TEST_PANIC"))
-    );
     // The server goes on: other requests and diagnostics still work.
     let items = c.call("textDocument/completion", at(&uri, (0, 11)));
     assert!(items.is_array(), "{items}");
     assert!(errors(&c.diagnostics(&uri, Some(1))).is_empty());
     assert!(c.shutdown().success());
+}
+
+#[test]
+fn a_panicking_request_is_answered_and_logged() {
+    panicking_request_is_answered_and_logged("textDocument/hover", "hover", |uri| at(uri, (0, 10)));
+}
+
+/// The code lenses are answered past tower-lsp-server (`mimic_ls::direct`),
+/// with the same answer and log line.
+#[test]
+fn a_panicking_code_lens_request_is_answered_and_logged() {
+    panicking_request_is_answered_and_logged(
+        "textDocument/codeLens",
+        "codeLens",
+        |uri| json!({ "textDocument": { "uri": uri } }),
+    );
 }
 
 #[test]
@@ -450,14 +468,8 @@ fn code_lens_answers_in_every_state() {
     let text = "def b [ jaw <in=1, value=1>; ]\nmain {\n  b;\n  [ jaw <in=2, value=0.5>; ]\n}\n";
     let uri = open_text(&mut c, dir.path(), "p.mimic", text);
     let lenses = c.call("textDocument/codeLens", lens_of(&uri));
-    let titles: Vec<&str> = lenses
-        .as_array()
-        .into_iter()
-        .flatten()
-        .filter_map(|l| l["command"]["title"].as_str())
-        .collect();
     assert_eq!(
-        titles,
+        lens_titles(&lenses),
         [
             "def b · 1 use · parallel · 0 s → 1 s (1 s)",
             "main · 3 s · ▶ preview",
@@ -486,38 +498,4 @@ fn code_lens_answers_in_every_state() {
         .expect_err("after shutdown");
     assert_eq!(late["code"], -32600, "{late}");
     c.notify("exit", Value::Null);
-}
-
-#[test]
-fn a_panicking_code_lens_request_is_answered_and_logged() {
-    let dir = tempfile::tempdir().expect("tempdir");
-    let mut c = Client::spawn_with_env(server_binary(), &[("MIMIC_LS_TEST_PANIC", "codeLens")]);
-    c.initialize(false, Value::Null);
-    let uri = open_text(
-        &mut c,
-        dir.path(),
-        "p.mimic",
-        "main { [ jaw <in=1,value=1>; ] }\n",
-    );
-    let err = c
-        .request(
-            "textDocument/codeLens",
-            json!({ "textDocument": { "uri": uri } }),
-        )
-        .expect_err("codeLens panics");
-    assert_eq!(err["code"], -32603, "{err}");
-    assert!(
-        err["message"]
-            .as_str()
-            .is_some_and(|m| m.contains("codeLens")),
-        "{err}"
-    );
-    c.wait_for("window/logMessage", |p| {
-        p["type"] == 1
-            && p["message"].as_str().is_some_and(|m| {
-                m.contains("codeLens panicked") && m.contains("MIMIC_LS_TEST_PANIC")
-            })
-    });
-    assert!(errors(&c.diagnostics(&uri, Some(1))).is_empty());
-    assert!(c.shutdown().success());
 }

@@ -72,12 +72,7 @@ fn paper_table2_features() {
         "textDocument/codeLens",
         json!({ "textDocument": { "uri": uri } }),
     );
-    let titles: Vec<&str> = lenses
-        .as_array()
-        .into_iter()
-        .flatten()
-        .filter_map(|l| l["command"]["title"].as_str())
-        .collect();
+    let titles = lens_titles(&lenses);
     assert!(!titles.is_empty(), "{lenses}");
     let commands: Vec<&str> = lenses
         .as_array()

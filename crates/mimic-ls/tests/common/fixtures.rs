@@ -52,6 +52,16 @@ pub fn open_text(c: &mut Client, dir: &Path, name: &str, text: &str) -> String {
     open(c, dir, name).0
 }
 
+/// The titles of the code lenses of a `textDocument/codeLens` answer.
+pub fn lens_titles(lenses: &Value) -> Vec<&str> {
+    lenses
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|l| l["command"]["title"].as_str())
+        .collect()
+}
+
 /// The errors (severity 1) among `diags`.
 pub fn errors(diags: &[Value]) -> Vec<&Value> {
     diags.iter().filter(|d| d["severity"] == 1).collect()
