@@ -9,9 +9,9 @@
 //! come before it); [`ItemId`] is its index in the file's [`ItemTree`].
 //!
 //! `main`'s actions are items too: runs of them, its *parts*
-//! ([`crate::parts`]), each named by its place among them (an edit that
-//! keeps the runs before it keeps every part's key, and a part whose text
-//! did not change compares equal). `main`'s own
+//! ([`crate::parts`]), each named by a number that it keeps while its
+//! elements stay the same ([`ItemTree::after`]; a part whose text did
+//! not change compares equal). `main`'s own
 //! item keeps only its skeleton: its keyword, parameters and brackets,
 //! with an empty `PART` node where each part stands.
 
@@ -51,7 +51,7 @@ pub struct ItemKey {
     /// The defined name (`None` for `main`).
     pub name: Option<Name>,
     /// How many earlier items have the same kind and name (for a part,
-    /// its place among `main`'s parts).
+    /// its number, kept across edits by [`ItemTree::after`]).
     pub nth: u32,
 }
 
