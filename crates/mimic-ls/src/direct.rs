@@ -18,7 +18,8 @@ use std::sync::atomic::Ordering;
 
 use serde::{Deserialize as _, Serialize};
 use tower_lsp_server::jsonrpc::{Id, Request, Response};
-use tower_lsp_server::ls_types::{CodeLens, CodeLensParams, MessageType, Uri};
+use tower_lsp_server::ls_types::notification::{LogMessage, Notification};
+use tower_lsp_server::ls_types::{CodeLens, CodeLensParams, LogMessageParams, MessageType, Uri};
 
 use crate::world::{Ctx, QueryError, Shared};
 
@@ -63,21 +64,6 @@ struct Answer<'a, T> {
     id: &'a Id,
 }
 
-/// A `window/logMessage` notification.
-#[derive(Serialize)]
-struct LogMessage<'a> {
-    jsonrpc: &'static str,
-    method: &'static str,
-    params: LogParams<'a>,
-}
-
-#[derive(Serialize)]
-struct LogParams<'a> {
-    #[serde(rename = "type")]
-    typ: MessageType,
-    message: &'a str,
-}
-
 /// Answers a `textDocument/codeLens` request that [`takes`] accepted: the
 /// message bodies to write, in order (a log line for a panic, then the
 /// answer).
@@ -95,18 +81,16 @@ pub async fn code_lens(shared: Arc<Shared>, id: Id, uri: Uri) -> Vec<Vec<u8>> {
         }),
         Err(e) => {
             if let QueryError::Panic(msg) = &e {
-                let message = format!("mimic-ls: codeLens panicked on {}: {msg}", uri.as_str());
-                bodies.extend(
-                    serde_json::to_vec(&LogMessage {
-                        jsonrpc: "2.0",
-                        method: "window/logMessage",
-                        params: LogParams {
-                            typ: MessageType::ERROR,
-                            message: &message,
-                        },
-                    })
-                    .ok(),
-                );
+                let params = LogMessageParams {
+                    typ: MessageType::ERROR,
+                    message: crate::messages::query_panicked("codeLens", &uri, msg),
+                };
+                let log = serde_json::to_value(params).map(|params| {
+                    Request::build(<LogMessage as Notification>::METHOD)
+                        .params(params)
+                        .finish()
+                });
+                bodies.extend(log.and_then(|log| serde_json::to_vec(&log)).ok());
             }
             serde_json::to_vec(&Response::from_error(id, e.into_rpc("codeLens")))
         }

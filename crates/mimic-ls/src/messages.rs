@@ -35,6 +35,11 @@ pub fn change_problem(uri: &Uri, version: i32, problem: &ChangeError) -> String 
     )
 }
 
+/// The log message of a request whose query panicked.
+pub fn query_panicked(what: &str, uri: &Uri, message: &str) -> String {
+    format!("mimic-ls: {what} panicked on {}: {message}", uri.as_str())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

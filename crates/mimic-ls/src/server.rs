@@ -47,7 +47,7 @@ impl Server {
             Ok(v) => Ok(v),
             Err(e) => {
                 if let QueryError::Panic(msg) = &e {
-                    let text = format!("mimic-ls: {what} panicked on {}: {msg}", uri.as_str());
+                    let text = crate::messages::query_panicked(what, uri, msg);
                     self.client.log_message(MessageType::ERROR, text).await;
                 }
                 Err(e.into_rpc(what))
