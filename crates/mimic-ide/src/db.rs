@@ -155,8 +155,10 @@ pub(crate) struct SourceFile {
     /// [`crate::AnalysisHost::edit_file`]); `None`: [`parse`] parses the text.
     #[returns(clone)]
     pub(crate) reparsed: Option<Parse>,
-    /// The keys of `main`'s parts before the last edit, with their code
-    /// hashes, so that the parts keep them ([`mimic_analysis::ItemTree::after`]).
+    /// The keys of `main`'s parts before the last incremental edit, with
+    /// the hashes of their elements' identities, so that the parts keep
+    /// them ([`mimic_analysis::ItemTree::after`]); empty after a whole new
+    /// text, whose tree shares nothing with the previous one.
     #[returns(clone)]
     pub(crate) previous_parts: Arc<mimic_analysis::PartSlots>,
     /// Why there is no text from disk (or not the latest); `None` for open

@@ -134,10 +134,7 @@ impl AnalysisHost {
         let id = file.id(&self.db);
         self.open.insert(id);
         if file.text(&self.db).as_deref() != Some(&*text) {
-            let parts = self.part_slots(file);
-            file.set_text(&mut self.db).to(Some(text));
-            file.set_reparsed(&mut self.db).to(None);
-            file.set_previous_parts(&mut self.db).to(parts);
+            self.set_whole_text(file, Some(text));
         }
         self.set_unread(file, None);
         self.update_links(file);
@@ -181,6 +178,15 @@ impl AnalysisHost {
         self.update_links(file);
         self.run_reads();
         id
+    }
+
+    /// Gives `file` a whole new text, parsed from scratch: no incremental
+    /// parse, and no part keys to keep (the new tree shares no element
+    /// with the previous one).
+    pub(crate) fn set_whole_text(&mut self, file: SourceFile, text: Option<Arc<str>>) {
+        file.set_text(&mut self.db).to(text);
+        file.set_reparsed(&mut self.db).to(None);
+        file.set_previous_parts(&mut self.db).to(Arc::default());
     }
 
     /// The keys of a program's parts now, for its next text.

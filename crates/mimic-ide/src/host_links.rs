@@ -25,8 +25,7 @@ impl AnalysisHost {
             self.start_read(file);
         } else {
             if file.text(&self.db).is_some() {
-                file.set_text(&mut self.db).to(None);
-                file.set_reparsed(&mut self.db).to(None);
+                self.set_whole_text(file, None);
             }
             self.set_unread(file, Some(Unread::NotRead));
         }
@@ -85,8 +84,7 @@ impl AnalysisHost {
             Err(error) => (None, Some(Unread::Failed(error))),
         };
         if file.text(&self.db) != text {
-            file.set_text(&mut self.db).to(text);
-            file.set_reparsed(&mut self.db).to(None);
+            self.set_whole_text(file, text);
         }
         self.set_unread(file, unread);
         if file_kind(file.path(&self.db)) == FileKind::Project {
