@@ -132,17 +132,14 @@ pub fn resolve_program(
         levels: &levels,
     });
     if let Some(program) = &mut timed.program {
-        let groups: Vec<(Name, Vec<usize>)> = program
-            .actions_by_parameter()
-            .into_iter()
-            .map(|(name, ids)| (name.clone(), ids))
-            .collect();
+        let groups = program.actions_by_parameter();
         timed.connect =
             crate::connect::resolve_levels(program, &groups, &|p| config.parameter_info(p).rest);
-        for (name, _) in groups {
-            let info = config.parameter_info(&name);
-            program.parameters.entry(name).or_insert(info);
+        for (name, _) in &groups {
+            let info = config.parameter_info(name);
+            program.parameters.entry(name.clone()).or_insert(info);
         }
+        timed.by_parameter = groups;
     }
     timed
 }

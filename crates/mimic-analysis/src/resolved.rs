@@ -299,21 +299,21 @@ impl ResolvedProgram {
     /// order, the parameters in the order they first act. Actions lowered
     /// together share their parameter's string, so most are grouped by
     /// its address, without hashing the name.
-    pub fn actions_by_parameter(&self) -> Vec<(&Name, Vec<usize>)> {
+    pub fn actions_by_parameter(&self) -> Vec<(Name, Vec<usize>)> {
         use std::collections::HashMap;
 
         use rustc_hash::FxBuildHasher;
 
         let mut by_address: HashMap<*const u8, usize, FxBuildHasher> = HashMap::default();
         let mut by_name: HashMap<&str, usize, FxBuildHasher> = HashMap::default();
-        let mut groups: Vec<(&Name, Vec<usize>)> = Vec::new();
+        let mut groups: Vec<(Name, Vec<usize>)> = Vec::new();
         for (i, action) in self.actions.iter().enumerate() {
             let address = action.parameter.as_ptr();
             let group = match by_address.get(&address) {
                 Some(&group) => group,
                 None => {
                     let group = *by_name.entry(&action.parameter).or_insert_with(|| {
-                        groups.push((&action.parameter, Vec::new()));
+                        groups.push((action.parameter.clone(), Vec::new()));
                         groups.len() - 1
                     });
                     by_address.insert(address, group);

@@ -57,6 +57,10 @@ pub struct Timed {
     pub diagnostics: Vec<NodeDiagnostic>,
     /// The problems of connect resolution ([`crate::connect`]).
     pub connect: Vec<NodeDiagnostic>,
+    /// The atomic actions of each parameter
+    /// ([`ResolvedProgram::actions_by_parameter`]), for what reads them
+    /// by parameter after pass two (the clamping check).
+    pub by_parameter: Vec<(Name, Vec<usize>)>,
 }
 
 /// The inherited defaults and position while emitting.

@@ -23,5 +23,9 @@ pub(crate) fn track_check(db: &dyn salsa::Database, file: SourceFile) -> Arc<Vec
         return Arc::new(Vec::new());
     };
     let options = Options::from_config(&project_config(db, file).config);
-    Arc::new(mimic_tracks::bound::check_program(program, &options))
+    Arc::new(mimic_tracks::bound::check_program(
+        program,
+        &timed.by_parameter,
+        &options,
+    ))
 }

@@ -111,7 +111,7 @@ fn at_risk(program: &ResolvedProgram, name: &Name, ids: &[usize]) -> bool {
 /// actions of each parameter).
 fn estimate(
     program: &ResolvedProgram,
-    members: &BTreeMap<&Name, Vec<usize>>,
+    members: &BTreeMap<&Name, &[usize]>,
     options: &Options,
 ) -> f64 {
     members
@@ -127,9 +127,18 @@ fn estimate(
         .sum()
 }
 
-/// The diagnostics of compiling `program`, computed as cheaply as possible.
-pub fn check_program(program: &ResolvedProgram, options: &Options) -> Vec<TrackDiagnostic> {
-    let members: BTreeMap<&Name, Vec<usize>> = program.actions_by_parameter().into_iter().collect();
+/// The diagnostics of compiling `program`, computed as cheaply as possible;
+/// `by_parameter` are its actions of each parameter
+/// ([`ResolvedProgram::actions_by_parameter`]).
+pub fn check_program(
+    program: &ResolvedProgram,
+    by_parameter: &[(Name, Vec<usize>)],
+    options: &Options,
+) -> Vec<TrackDiagnostic> {
+    let members: BTreeMap<&Name, &[usize]> = by_parameter
+        .iter()
+        .map(|(name, ids)| (name, ids.as_slice()))
+        .collect();
     // The cheap bound first: most programs are far below the limit.
     let bound: f64 = members
         .values()
@@ -190,7 +199,7 @@ mod tests {
         let analysis = analyze(text, &parse, &config, &NoFiles);
         let program = analysis.program.as_ref().unwrap();
         let options = Options::from_config(&config);
-        let cheap = check_program(program, &options);
+        let cheap = check_program(program, &program.actions_by_parameter(), &options);
         let full = compile_with_diagnostics(program, &options).1;
         let show = |ds: &[TrackDiagnostic]| {
             ds.iter()
