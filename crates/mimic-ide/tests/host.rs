@@ -205,6 +205,17 @@ fn long_main(n: usize) -> String {
     text
 }
 
+/// A host with `long_main(900)` open as `name`, analysed without
+/// diagnostics: the text, the host, the path and the file.
+fn long_main_open(name: &str) -> (String, AnalysisHost, PathBuf, mimic_ide::FileId) {
+    let text = long_main(900);
+    let mut host = AnalysisHost::new();
+    let path = PathBuf::from("/mimic-host-test").join(name);
+    let file = host.set_file_text(&path, Arc::from(text.as_str()));
+    assert!(host.snapshot().diagnostics(file).unwrap().is_empty());
+    (text, host, path, file)
+}
+
 /// Applies one edit through the incremental reparse, checks diagnostics
 /// and lenses against a fresh host and returns the query counts.
 fn after_incremental_edit(
@@ -237,11 +248,7 @@ fn after_incremental_edit(
 
 #[test]
 fn an_edit_inside_a_long_main_relowers_one_part() {
-    let mut text = long_main(900);
-    let mut host = AnalysisHost::new();
-    let path = PathBuf::from("/mimic-host-test/long.mimic");
-    let file = host.set_file_text(&path, Arc::from(text.as_str()));
-    assert!(host.snapshot().diagnostics(file).unwrap().is_empty());
+    let (mut text, mut host, path, file) = long_main_open("long.mimic");
     host.snapshot().code_lenses(file).unwrap();
     host.set_query_logging(true);
     let middle = text.len() / 2;
@@ -298,11 +305,7 @@ fn an_edit_inside_a_long_main_relowers_one_part() {
 /// (with keys by place, every part after it would be).
 #[test]
 fn an_edit_that_adds_a_part_relowers_only_its_neighbours() {
-    let mut text = long_main(900);
-    let mut host = AnalysisHost::new();
-    let path = PathBuf::from("/mimic-host-test/cuts.mimic");
-    let file = host.set_file_text(&path, Arc::from(text.as_str()));
-    assert!(host.snapshot().diagnostics(file).unwrap().is_empty());
+    let (mut text, mut host, path, file) = long_main_open("cuts.mimic");
     host.set_query_logging(true);
     let parts = |t: &str| {
         mimic_analysis::ItemTree::new(&mimic_syntax::parse(t).syntax_node())
