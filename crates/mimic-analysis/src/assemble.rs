@@ -8,6 +8,7 @@ use std::collections::BTreeSet;
 
 use crate::config::Config;
 use crate::diagnostic::{Code, Diagnostic, Fix, NodeDiagnostic};
+use crate::fragment::{Fragment, PartFragments, PartInputs, TopContext};
 use crate::item::{ItemId, ItemKind, ItemTree, item_index};
 use crate::layout::{Dependencies, ItemLayout, Summary};
 use crate::lower::{ItemBody, LoweredItem};
@@ -101,22 +102,20 @@ pub fn layout_items(
     layouts.into_iter().map(Option::unwrap_or_default).collect()
 }
 
-/// Pass two, connect resolution and the profile entries of the
-/// parameters: the program of the laid-out items.
-pub fn resolve_program(
-    main: Option<ItemId>,
-    parts: &[ItemId],
-    units: &[Unit<'_>],
-    defs: &Definitions,
-    config: &Config,
-) -> Timed {
-    let Some(main) = main else {
-        return Timed::default();
-    };
-    let macro_item = |name: &str| defs.get(name).map(|(_, d)| d.item);
-    let levels = |name: &str| {
+/// How pass two finds the macros and expressions: the item of the macro
+/// named so, and the levels of the expression named so.
+#[allow(clippy::type_complexity)]
+pub fn definition_lookups<'a, 'u: 'a>(
+    defs: &'a Definitions,
+    unit: &'a dyn Fn(ItemId) -> Unit<'u>,
+) -> (
+    impl Fn(&str) -> Option<ItemId> + 'a,
+    impl Fn(&str) -> Vec<(Name, f64)> + 'a,
+) {
+    let macro_item = move |name: &str| defs.get(name).map(|(_, d)| d.item);
+    let levels = move |name: &str| {
         defs.get(name).map_or_else(Vec::new, |(_, d)| {
-            units[item_index(d.item)]
+            unit(d.item)
                 .body
                 .levels()
                 .iter()
@@ -124,12 +123,49 @@ pub fn resolve_program(
                 .collect()
         })
     };
+    (macro_item, levels)
+}
+
+/// The fragments of one of `main`'s parts ([`crate::fragment`]): `unit`
+/// gives the part's body and layout for [`crate::fragment::fragment_item`].
+pub fn part_fragments<'u>(
+    unit: &dyn Fn(ItemId) -> Unit<'u>,
+    defs: &Definitions,
+    context: TopContext,
+) -> PartFragments {
+    let (macro_item, levels) = definition_lookups(defs, unit);
+    crate::fragment::emit_part(
+        &PartInputs {
+            unit,
+            macro_item: &macro_item,
+            levels: &levels,
+        },
+        context,
+    )
+}
+
+/// Pass two, connect resolution and the profile entries of the
+/// parameters: the program of the laid-out items. `fragment` gives the
+/// actions of the parts emitted beforehand, if any.
+pub fn resolve_program<'u>(
+    main: Option<ItemId>,
+    parts: &[ItemId],
+    unit: &dyn Fn(ItemId) -> Unit<'u>,
+    fragment: &dyn Fn(u32, u32) -> Option<&'u Fragment>,
+    defs: &Definitions,
+    config: &Config,
+) -> Timed {
+    let Some(main) = main else {
+        return Timed::default();
+    };
+    let (macro_item, levels) = definition_lookups(defs, unit);
     let mut timed = crate::timing::resolve(&ProgramParts {
-        units,
+        unit,
         main,
         parts,
         macro_item: &macro_item,
         levels: &levels,
+        fragment,
     });
     if let Some(program) = &mut timed.program {
         let groups = program.actions_by_parameter();

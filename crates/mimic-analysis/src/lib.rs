@@ -22,6 +22,7 @@ pub mod connect;
 pub mod diagnostic;
 pub mod files;
 mod format_table;
+pub mod fragment;
 pub mod item;
 pub mod layout;
 pub mod lines;
@@ -176,8 +177,14 @@ pub fn analyze(
         .zip(&layouts)
         .map(|(body, layout)| timing::Unit { body, layout })
         .collect();
-    let timed =
-        assemble::resolve_program(items.main(), items.parts(), &units, &definitions, config);
+    let timed = assemble::resolve_program(
+        items.main(),
+        items.parts(),
+        &|item| units[item::item_index(item)],
+        &|_, _| None,
+        &definitions,
+        config,
+    );
     let lowered_refs: Vec<&LoweredItem> = lowered.iter().collect();
     let layout_refs: Vec<&layout::ItemLayout> = layouts.iter().collect();
     let diagnostics = assemble::diagnostics(&assemble::Stages {

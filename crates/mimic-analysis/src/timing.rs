@@ -7,7 +7,8 @@
 use std::collections::HashSet;
 
 use crate::diagnostic::{Code, NodeDiagnostic, NodePart};
-use crate::item::{ItemId, item_index};
+use crate::fragment::Fragment;
+use crate::item::ItemId;
 use crate::layout::{Extent, ItemLayout, MAX_DEPTH, MAX_ENTRIES, overflow};
 use crate::lower::{ItemBody, NodeId, NodeKind};
 use crate::params::{Align, Params};
@@ -26,10 +27,11 @@ pub struct Unit<'a> {
     pub layout: &'a ItemLayout,
 }
 
-/// What pass two reads.
-pub struct ProgramParts<'a> {
-    /// Every item, by its index in source order.
-    pub units: &'a [Unit<'a>],
+/// What pass two reads: `'u` is the life of the items' bodies and
+/// layouts, `'a` that of the lookups.
+pub struct ProgramParts<'a, 'u> {
+    /// The body and layout of an item.
+    pub unit: &'a dyn Fn(ItemId) -> Unit<'u>,
     /// `main`'s item.
     pub main: ItemId,
     /// `main`'s parts, in source order.
@@ -38,6 +40,9 @@ pub struct ProgramParts<'a> {
     pub macro_item: &'a dyn Fn(&str) -> Option<ItemId>,
     /// The levels of the expression named so.
     pub levels: &'a dyn Fn(&str) -> Vec<(Name, f64)>,
+    /// The emission made beforehand of action `index` of part `part`
+    /// ([`crate::fragment`]), if there is one: spliced in where it fits.
+    pub fragment: &'a dyn Fn(u32, u32) -> Option<&'u Fragment>,
 }
 
 /// The result of pass two.
@@ -64,23 +69,21 @@ pub struct Timed {
 }
 
 /// The inherited defaults and position while emitting.
-#[derive(Copy, Clone)]
-struct Context {
-    shape: Option<Shape>,
-    blend: Option<Blend>,
-    depth: u32,
+#[derive(Copy, Clone, PartialEq)]
+pub(crate) struct Context {
+    pub(crate) shape: Option<Shape>,
+    pub(crate) blend: Option<Blend>,
+    pub(crate) depth: u32,
     /// The outermost macro use being expanded.
-    site: Option<SourceRef>,
+    pub(crate) site: Option<SourceRef>,
     /// Whether an enclosing entry already starts before 0.
-    before_zero: bool,
+    pub(crate) before_zero: bool,
 }
 
 /// Emits the program of `parts`.
-pub fn resolve(parts: &ProgramParts<'_>) -> Timed {
+pub fn resolve(parts: &ProgramParts<'_, '_>) -> Timed {
     let mut timed = Timed::default();
-    let Some(main) = parts.units.get(item_index(parts.main)) else {
-        return timed;
-    };
+    let main = (parts.unit)(parts.main);
     let Some(root) = main.body.root else {
         return timed;
     };
@@ -136,12 +139,7 @@ pub fn resolve(parts: &ProgramParts<'_>) -> Timed {
         actions: Vec::with_capacity(size.atomic as usize),
         ..ResolvedProgram::default()
     };
-    let mut emitter = Emitter {
-        parts,
-        program,
-        diagnostics: Vec::new(),
-        before_zero_reported: HashSet::new(),
-    };
+    let mut emitter = Emitter::new(parts, program);
     let context = Context {
         shape: params.shape,
         blend: params.blend,
@@ -156,16 +154,43 @@ pub fn resolve(parts: &ProgramParts<'_>) -> Timed {
     timed
 }
 
-struct Emitter<'a> {
-    parts: &'a ProgramParts<'a>,
-    program: ResolvedProgram,
-    diagnostics: Vec<NodeDiagnostic>,
+/// Emits the timeline and atomic actions of a node and what is inside it.
+pub(crate) struct Emitter<'a, 'u> {
+    parts: &'a ProgramParts<'a, 'u>,
+    /// What was emitted.
+    pub(crate) program: ResolvedProgram,
+    /// The problems found.
+    pub(crate) diagnostics: Vec<NodeDiagnostic>,
     before_zero_reported: HashSet<SourceRef>,
+    /// The earliest and latest instants computed, starts and ends.
+    pub(crate) reach: Option<(Time, Time)>,
 }
 
-impl<'a> Emitter<'a> {
-    fn unit(&self, item: ItemId) -> Unit<'a> {
-        self.parts.units[item_index(item)]
+impl<'a, 'u> Emitter<'a, 'u> {
+    /// An emitter that appends to `program`.
+    pub(crate) fn new(
+        parts: &'a ProgramParts<'a, 'u>,
+        program: ResolvedProgram,
+    ) -> Emitter<'a, 'u> {
+        Emitter {
+            parts,
+            program,
+            diagnostics: Vec::new(),
+            before_zero_reported: HashSet::new(),
+            reach: None,
+        }
+    }
+
+    fn unit(&self, item: ItemId) -> Unit<'u> {
+        (self.parts.unit)(item)
+    }
+
+    /// Notes that an instant was computed.
+    fn reached(&mut self, time: Time) {
+        self.reach = Some(match self.reach {
+            Some((earliest, latest)) => (earliest.min(time), latest.max(time)),
+            None => (time, time),
+        });
     }
 
     /// The node `at` stands for: the action in its part for a stand-in in
@@ -222,7 +247,8 @@ impl<'a> Emitter<'a> {
     }
 
     /// Emits node `at` starting at `start`, and everything inside it.
-    fn emit(&mut self, at: SourceRef, start: Time, outer: Context) {
+    pub(crate) fn emit(&mut self, at: SourceRef, start: Time, outer: Context) {
+        self.reached(start);
         let unit = self.unit(at.item);
         let node = &unit.body.nodes[at.node];
         let end = match unit.layout.extent(at.node) {
@@ -285,6 +311,8 @@ impl<'a> Emitter<'a> {
     }
 
     fn emit_with_end(&mut self, at: SourceRef, start: Time, end: Time, context: Context) {
+        self.reached(start);
+        self.reached(end);
         let unit = self.unit(at.item);
         let node = &unit.body.nodes[at.node];
         let depth = context.depth - 1;
@@ -304,6 +332,8 @@ impl<'a> Emitter<'a> {
                 let Some(layout) = unit.layout.group(at.node) else {
                     return;
                 };
+                // `main`'s group at the top, where actions emitted beforehand fit.
+                let top = at.item == self.parts.main && !context.before_zero;
                 for place in &layout.places {
                     // A stand-in of `main`'s group is emitted as its action.
                     let placed = self.real(child(place.child));
@@ -311,6 +341,13 @@ impl<'a> Emitter<'a> {
                         self.diagnostics.push(overflow(placed));
                         continue;
                     };
+                    if top
+                        && let NodeKind::Part { part, index } = unit.body.nodes[place.child].kind
+                        && let Some(fragment) = (self.parts.fragment)(part, index)
+                        && fragment.splice_into(&mut self.program, placed, child_start, context)
+                    {
+                        continue;
+                    }
                     let placed_body = self.unit(placed.item).body;
                     if placed_body.is_elastic(placed.node) {
                         let elastic = &placed_body.nodes[placed.node];

@@ -15,7 +15,9 @@
 //! item_body ─▶ uses ─▶ recursive_macros
 //! item_body, item_summary(used macros), expression_size ─▶ item_layout(key) ─▶ item_summary(key)
 //!     (main: part_summaries ◀─ item_layout of every part)
-//! item_body, item_layout (every item) ─▶ resolved (pass two, connect)
+//! main_context ◀─ item_body(main)                              (equal unless `main`'s defaults change)
+//! item_body, item_layout (a part, the definitions it uses), main_context ─▶ part_fragments(key)
+//! item_body, item_layout (every item), part_fragments (every part) ─▶ resolved (pass two, connect)
 //! everything ─▶ analysis (placed diagnostics, source map; re-run on every edit, cheap)
 //! ```
 //!
@@ -30,10 +32,12 @@
 //! new part, so editing creates no new memos: memory stays what the file
 //! needs.
 
+use std::cell::OnceCell;
 use std::collections::BTreeSet;
 use std::sync::Arc;
 
 use mimic_analysis::assemble::{self, Stages};
+use mimic_analysis::fragment::{PartFragments, TopContext, fragment_item};
 use mimic_analysis::item::{item_id, item_index};
 use mimic_analysis::layout::{Dependencies, ItemLayout, Summary};
 use mimic_analysis::lower::ExpressionDef;
@@ -299,10 +303,56 @@ pub(crate) fn item_summary(
     item_layout(db, file, key).summary
 }
 
-/// Pass two and connect resolution: the resolved program. Not compared
-/// with the previous one: it re-runs only when a body or layout changed,
-/// which changes the program nearly always, and comparing two programs
-/// of 100,000 entries costs as much as a tenth of making one.
+/// The defaults `main`'s group hands to its actions: equal unless they
+/// change, so the parts' fragments do not re-run when `main` is lowered
+/// again.
+#[salsa::tracked(returns(copy))]
+pub(crate) fn main_context(db: &dyn salsa::Database, file: SourceFile) -> TopContext {
+    let keys = top_level_keys(db, file);
+    keys.iter()
+        .find(|k| k.kind == ItemKind::Main)
+        .map(|main| TopContext::of_main(&item_body(db, file, main.clone())))
+        .unwrap_or_default()
+}
+
+/// Pass two of one of `main`'s parts: each action emitted at start 0,
+/// for `resolved` to shift and splice. Re-runs when the part, the
+/// definitions it uses or `main`'s defaults change.
+#[salsa::tracked(returns(clone), no_eq)]
+pub(crate) fn part_fragments(
+    db: &dyn salsa::Database,
+    file: SourceFile,
+    key: ItemKey,
+) -> Arc<PartFragments> {
+    let context = main_context(db, file);
+    let own = (item_body(db, file, key.clone()), item_layout(db, file, key));
+    let defs = definitions(db, file);
+    // Definitions are top-level items; each is read when first used.
+    let keys = top_level_keys(db, file);
+    let read: Vec<OnceCell<(Arc<ItemBody>, Arc<ItemLayout>)>> =
+        keys.iter().map(|_| OnceCell::new()).collect();
+    let unit = |item: ItemId| {
+        let (body, layout) = if item == fragment_item() {
+            &own
+        } else {
+            let index = item_index(item);
+            read[index].get_or_init(|| {
+                (
+                    item_body(db, file, keys[index].clone()),
+                    item_layout(db, file, keys[index].clone()),
+                )
+            })
+        };
+        Unit { body, layout }
+    };
+    Arc::new(assemble::part_fragments(&unit, &defs, context))
+}
+
+/// Pass two and connect resolution: the resolved program, made of the
+/// parts' fragments. Not compared with the previous one: it re-runs only
+/// when a body or layout changed, which changes the program nearly
+/// always, and comparing two programs of 100,000 entries costs as much
+/// as a tenth of making one.
 #[salsa::tracked(returns(clone), no_eq)]
 pub(crate) fn resolved(db: &dyn salsa::Database, file: SourceFile) -> Arc<Timed> {
     let keys = item_keys(db, file);
@@ -321,17 +371,20 @@ pub(crate) fn resolved(db: &dyn salsa::Database, file: SourceFile) -> Arc<Timed>
         .iter()
         .map(|k| item_layout(db, file, k.clone()))
         .collect();
-    let units: Vec<Unit<'_>> = bodies
+    let fragments: Vec<Arc<PartFragments>> = part_keys(db, file)
         .iter()
-        .zip(&layouts)
-        .map(|(body, layout)| Unit { body, layout })
+        .map(|k| part_fragments(db, file, k.clone()))
         .collect();
     let main = items_of_kind(&keys, &[ItemKind::Main]).first().copied();
     let parts = items_of_kind(&keys, &[ItemKind::Part]);
     Arc::new(assemble::resolve_program(
         main,
         &parts,
-        &units,
+        &|item| Unit {
+            body: &bodies[item_index(item)],
+            layout: &layouts[item_index(item)],
+        },
+        &|part, index| fragments.get(part as usize)?.get(index),
         &defs,
         &config.config,
     ))

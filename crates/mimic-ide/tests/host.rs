@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use mimic_ide::{AnalysisHost, Decimal, Overrides, Settings};
+use mimic_tracks::output::Format;
 
 /// A fresh folder under the target directory.
 fn temp_dir(name: &str) -> PathBuf {
@@ -238,11 +239,20 @@ fn after_incremental_edit(
     let diagnostics = snap.diagnostics(file).unwrap();
     let lenses = snap.code_lenses(file).unwrap();
     let log = host.take_query_log();
+    let timeline = snap.timeline(file, true).unwrap();
+    let tracks = snap.compile(file, Format::Json).unwrap();
     let mut fresh = AnalysisHost::new();
     let fresh_file = fresh.set_file_text(path, Arc::from(text.as_str()));
     let fresh_snap = fresh.snapshot();
     assert_eq!(diagnostics, fresh_snap.diagnostics(fresh_file).unwrap());
     assert_eq!(lenses, fresh_snap.code_lenses(fresh_file).unwrap());
+    // The program, spliced from the parts' fragments, with every entry
+    // at its line.
+    assert_eq!(timeline, fresh_snap.timeline(fresh_file, true).unwrap());
+    assert_eq!(
+        tracks,
+        fresh_snap.compile(fresh_file, Format::Json).unwrap()
+    );
     move |query: &str| log.iter().filter(|l| l.starts_with(query)).count()
 }
 
@@ -258,6 +268,7 @@ fn an_edit_inside_a_long_main_relowers_one_part() {
     let count = after_incremental_edit(&mut host, &path, file, &mut text, at..at + 1, "7");
     assert_eq!(count("lower_item("), 1);
     assert_eq!(count("item_layout("), 1);
+    assert_eq!(count("part_fragments("), 1);
     assert_eq!(count("resolved("), 1);
 
     // A new line with an action: its part, a neighbour at most, and
