@@ -165,6 +165,13 @@ pub(crate) struct SourceFile {
     /// documents and files read.
     #[returns(clone)]
     pub(crate) unread: Option<Unread>,
+    /// Whether pass two splices `main`'s parts from their fragments
+    /// ([`crate::semantics::part_fragments`]): not after an edit inside a
+    /// definition, which changes the fragments of every part that uses
+    /// it, so that emitting `main` at once costs less. The program is the
+    /// same either way.
+    #[returns(copy)]
+    pub(crate) splice_parts: bool,
 }
 
 /// Whether a read of `file` is under way.

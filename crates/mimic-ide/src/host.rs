@@ -8,7 +8,7 @@ use std::sync::{Arc, Mutex, Weak};
 
 use salsa::{Database as _, Setter};
 
-use mimic_analysis::{ReadError, ReadPolicy};
+use mimic_analysis::{ItemKind, ReadError, ReadPolicy};
 
 use crate::db::{self, Database, FileKind, Links, SourceFile, Unread, Workspace, file_kind};
 use crate::disk::DiskRead;
@@ -170,9 +170,13 @@ impl AnalysisHost {
         }
         if file.text(&self.db).as_deref() != Some(text.as_str()) {
             let parts = self.part_slots(file);
+            let splice = !self.edits_a_definition(file, edits);
             file.set_text(&mut self.db).to(Some(Arc::from(text)));
             file.set_reparsed(&mut self.db).to(parse);
             file.set_previous_parts(&mut self.db).to(parts);
+            if file.splice_parts(&self.db) != splice {
+                file.set_splice_parts(&mut self.db).to(splice);
+            }
         }
         self.set_unread(file, None);
         self.update_links(file);
@@ -187,6 +191,20 @@ impl AnalysisHost {
         file.set_text(&mut self.db).to(text);
         file.set_reparsed(&mut self.db).to(None);
         file.set_previous_parts(&mut self.db).to(Arc::default());
+    }
+
+    /// Whether one of `edits` starts inside a definition of the program
+    /// `file` (as it is before them).
+    fn edits_a_definition(&self, file: SourceFile, edits: &[crate::TextEdit]) -> bool {
+        if file_kind(file.path(&self.db)) != FileKind::Program {
+            return false;
+        }
+        let tree = crate::semantics::item_tree(&self.db, file);
+        edits.iter().any(|edit| {
+            tree.at_offset(edit.range.0).is_some_and(|item| {
+                matches!(tree[item].kind(), ItemKind::Macro | ItemKind::Expression)
+            })
+        })
     }
 
     /// The keys of a program's parts now, for its next text.
@@ -370,6 +388,7 @@ impl AnalysisHost {
             None,
             Arc::default(),
             unread,
+            true,
         );
         Arc::make_mut(&mut self.files).push(file);
         self.by_path.insert(path.clone(), file);

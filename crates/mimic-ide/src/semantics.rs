@@ -17,7 +17,7 @@
 //!     (main: part_summaries ◀─ item_layout of every part)
 //! main_context ◀─ item_body(main)                              (equal unless `main`'s defaults change)
 //! item_body, item_layout (a part, the definitions it uses), main_context ─▶ part_fragments(key)
-//! item_body, item_layout (every item), part_fragments (every part) ─▶ resolved (pass two, connect)
+//! item_body, item_layout (every item), part_fragments (every part, unless the last edit was in a definition) ─▶ resolved (pass two, connect)
 //! everything ─▶ analysis (placed diagnostics, source map; re-run on every edit, cheap)
 //! ```
 //!
@@ -371,10 +371,14 @@ pub(crate) fn resolved(db: &dyn salsa::Database, file: SourceFile) -> Arc<Timed>
         .iter()
         .map(|k| item_layout(db, file, k.clone()))
         .collect();
-    let fragments: Vec<Arc<PartFragments>> = part_keys(db, file)
-        .iter()
-        .map(|k| part_fragments(db, file, k.clone()))
-        .collect();
+    let fragments: Vec<Arc<PartFragments>> = if file.splice_parts(db) {
+        part_keys(db, file)
+            .iter()
+            .map(|k| part_fragments(db, file, k.clone()))
+            .collect()
+    } else {
+        Vec::new()
+    };
     let main = items_of_kind(&keys, &[ItemKind::Main]).first().copied();
     let parts = items_of_kind(&keys, &[ItemKind::Part]);
     Arc::new(assemble::resolve_program(

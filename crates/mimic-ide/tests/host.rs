@@ -257,6 +257,34 @@ fn after_incremental_edit(
 }
 
 #[test]
+fn after_an_edit_of_a_definition_main_is_emitted_directly() {
+    let (mut text, mut host, path, file) = long_main_open("definition.mimic");
+    host.snapshot().code_lenses(file).unwrap();
+    host.set_query_logging(true);
+    // In `blink`, which a third of the actions use: every part that uses
+    // it would need its fragments again, so none is made.
+    let at = text.find("value=1>").unwrap() + "value=".len();
+    let count = after_incremental_edit(&mut host, &path, file, &mut text, at..at + 1, "0.5");
+    assert_eq!(count("part_fragments("), 0);
+    assert_eq!(count("resolved("), 1);
+
+    // Back in `main`: the parts are spliced again, from fragments made
+    // anew with the new `blink`.
+    let middle = text.len() / 2;
+    let at = middle + text[middle..].find("value=0.").unwrap() + "value=0.".len();
+    let count = after_incremental_edit(&mut host, &path, file, &mut text, at..at + 1, "7");
+    assert!(
+        count("part_fragments(") > 10,
+        "{}",
+        count("part_fragments(")
+    );
+
+    // And the next edit of `main` makes one part's fragments.
+    let count = after_incremental_edit(&mut host, &path, file, &mut text, at..at + 1, "3");
+    assert_eq!(count("part_fragments("), 1);
+}
+
+#[test]
 fn an_edit_inside_a_long_main_relowers_one_part() {
     let (mut text, mut host, path, file) = long_main_open("long.mimic");
     host.snapshot().code_lenses(file).unwrap();
