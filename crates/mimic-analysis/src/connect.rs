@@ -19,64 +19,95 @@ pub fn resolve_levels(
     groups: &[(Name, Vec<usize>)],
     rest_of: &dyn Fn(&str) -> f64,
 ) -> Vec<NodeDiagnostic> {
-    let mut diagnostics = Vec::new();
-    let activations: Vec<Time> = program.actions.iter().map(|a| a.activation()).collect();
-    // Each action's group; the candidates of each group: its actions of
-    // non-zero duration by activation (stable, so ties stay in index order).
-    let mut group_of = vec![0usize; program.actions.len()];
-    let mut candidates: Vec<Vec<usize>> = Vec::with_capacity(groups.len());
+    let count = program.actions.len();
+    let mut group_of = vec![0usize; count];
     for (group, (_, ids)) in groups.iter().enumerate() {
-        let mut group_candidates = Vec::with_capacity(ids.len());
         for &i in ids {
             group_of[i] = group;
-            if program.actions[i].duration() > Time::ZERO {
-                group_candidates.push(i);
-            }
         }
-        group_candidates.sort_by_key(|&i| activations[i]);
-        candidates.push(group_candidates);
     }
     let rests: Vec<f64> = groups.iter().map(|(name, _)| rest_of(name)).collect();
-    let mut targets = vec![false; program.actions.len()];
-    let mut nexts: Vec<Option<usize>> = vec![None; program.actions.len()];
-    for (i, action) in program.actions.iter().enumerate() {
-        let Curve::Fade {
-            connect: true,
-            fade_in,
-            hold,
-            ..
-        } = &action.curve
-        else {
+    // The next action of each connecting fade, and whether an action is
+    // one; empty when no fade connects.
+    let mut nexts: Vec<Option<usize>> = Vec::new();
+    let mut targets: Vec<bool> = Vec::new();
+    let mut without_next = Vec::new();
+    for (_, ids) in groups {
+        let actions = &program.actions;
+        let mut connecting = ids
+            .iter()
+            .copied()
+            .filter(|&i| connects(&actions[i]))
+            .peekable();
+        if connecting.peek().is_none() {
             continue;
-        };
-        let after = action.start.saturating_add(*fade_in).saturating_add(*hold);
-        let candidates = candidates[group_of[i]].as_slice();
-        let first = candidates.partition_point(|&c| activations[c] < after);
-        let next = candidates[first..].iter().copied().find(|&c| c != i);
-        match next {
-            Some(next) => {
-                nexts[i] = Some(next);
-                targets[next] = true;
-            }
-            None => {
-                let entry = &program.timeline[action.entry];
-                diagnostics.push(
-                    NodeDiagnostic::new(
-                        Code::ConnectWithoutNext,
-                        entry.source,
-                        format!(
-                            "`connect` finds no later action on `{}`, so this fade returns to rest",
-                            action.parameter
-                        ),
-                    )
-                    .with_help("remove `connect`, or add an action on the same parameter after it"),
-                );
+        }
+        if nexts.is_empty() {
+            nexts = vec![None; count];
+            targets = vec![false; count];
+        }
+        // The candidates: the group's actions of non-zero duration by
+        // activation (stable, so ties stay in index order).
+        let mut candidates: Vec<(Time, usize)> = ids
+            .iter()
+            .filter(|&&i| actions[i].duration() > Time::ZERO)
+            .map(|&i| (actions[i].activation(), i))
+            .collect();
+        candidates.sort_by_key(|&(activation, _)| activation);
+        for i in connecting {
+            let Curve::Fade { fade_in, hold, .. } = &actions[i].curve else {
+                continue;
+            };
+            let after = actions[i]
+                .start
+                .saturating_add(*fade_in)
+                .saturating_add(*hold);
+            let first = candidates.partition_point(|&(activation, _)| activation < after);
+            match candidates[first..]
+                .iter()
+                .map(|&(_, c)| c)
+                .find(|&c| c != i)
+            {
+                Some(next) => {
+                    nexts[i] = Some(next);
+                    targets[next] = true;
+                }
+                None => without_next.push(i),
             }
         }
     }
-    let start_levels: Vec<f64> = program.actions.iter().map(|a| a.start_level()).collect();
+    without_next.sort_unstable();
+    let diagnostics = without_next
+        .into_iter()
+        .map(|i| {
+            let action = &program.actions[i];
+            NodeDiagnostic::new(
+                Code::ConnectWithoutNext,
+                program.timeline[action.entry].source,
+                format!(
+                    "`connect` finds no later action on `{}`, so this fade returns to rest",
+                    action.parameter
+                ),
+            )
+            .with_help("remove `connect`, or add an action on the same parameter after it")
+        })
+        .collect();
+    // The level and activation of each next action, before any changes.
+    let next_of: Vec<Option<(usize, f64, Time)>> = nexts
+        .iter()
+        .map(|next| {
+            next.map(|n| {
+                (
+                    n,
+                    program.actions[n].start_level(),
+                    program.actions[n].activation(),
+                )
+            })
+        })
+        .collect();
     for (i, action) in program.actions.iter_mut().enumerate() {
         let rest = rests[group_of[i]];
+        let next_of = next_of.get(i).copied().flatten();
         let duration = action.duration();
         let start = action.start;
         action.active = match &mut action.curve {
@@ -87,11 +118,15 @@ pub fn resolve_levels(
                 next,
                 ..
             } => {
-                *from = if targets[i] { *value } else { rest };
-                *next = nexts[i];
-                *to = nexts[i].map_or(rest, |n| start_levels[n]);
+                *from = if targets.get(i).copied().unwrap_or(false) {
+                    *value
+                } else {
+                    rest
+                };
+                *next = next_of.map(|(n, _, _)| n);
+                *to = next_of.map_or(rest, |(_, level, _)| level);
                 let end = start.saturating_add(duration);
-                let active_end = nexts[i].map_or(end, |n| end.max(activations[n]));
+                let active_end = next_of.map_or(end, |(_, _, activation)| end.max(activation));
                 (duration > Time::ZERO).then_some((start, active_end))
             }
             Curve::Oscillation { .. } => {
@@ -105,4 +140,9 @@ pub fn resolve_levels(
         };
     }
     diagnostics
+}
+
+/// Whether an action is a fade that connects.
+fn connects(action: &crate::resolved::AtomicAction) -> bool {
+    matches!(action.curve, Curve::Fade { connect: true, .. })
 }
