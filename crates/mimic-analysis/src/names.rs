@@ -8,7 +8,7 @@ use std::collections::{BTreeMap, HashMap};
 use la_arena::{Arena, Idx};
 
 use crate::item::{ItemId, ItemKind, ItemTree};
-use crate::lower::ItemBody;
+use crate::lower::{ItemBody, NodeId};
 use crate::resolved::Name;
 use crate::source_map::SourceRef;
 
@@ -138,33 +138,65 @@ pub struct Use {
     pub inside: Option<DefId>,
 }
 
+/// The uses of definitions in one body: each use's node and the
+/// definition it names.
+pub type ItemUses = Vec<(NodeId, DefId)>;
+
+/// The [`ItemUses`] of a body (uses of undefined names left out).
+pub fn item_uses(body: &ItemBody, defs: &Definitions) -> ItemUses {
+    body.uses
+        .iter()
+        .filter_map(|&node| {
+            let (def, _) = defs.get(body.use_name(node)?)?;
+            Some((node, def))
+        })
+        .collect()
+}
+
 /// Every use of a definition: the bodies of the definitions in source
 /// order, then `main`'s (`main_items`: the item `main`, then its parts).
-/// `body` gives the body of an item.
-pub fn collect_uses<'a>(
+/// `uses_of` gives the [`item_uses`] of an item.
+pub fn gather_uses<'a>(
     main_items: &[ItemId],
     defs: &Definitions,
-    body: &dyn Fn(ItemId) -> &'a ItemBody,
+    uses_of: &dyn Fn(ItemId) -> &'a [(NodeId, DefId)],
 ) -> Vec<Use> {
-    let mut out = Vec::new();
     let holders = defs
         .list
         .iter()
         .map(|(id, d)| (d.item, Some(id)))
         .chain(main_items.iter().map(|&m| (m, None)));
+    let mut out = Vec::new();
     for (item, inside) in holders {
-        let body = body(item);
-        for &node in &body.uses {
-            if let Some((def, _)) = body.use_name(node).and_then(|n| defs.get(n)) {
-                out.push(Use {
-                    def,
-                    at: SourceRef { item, node },
-                    inside,
-                });
-            }
-        }
+        out.extend(uses_of(item).iter().map(|&(node, def)| Use {
+            def,
+            at: SourceRef { item, node },
+            inside,
+        }));
     }
     out
+}
+
+/// Every use of a definition, as [`gather_uses`] with the bodies that
+/// `body` gives.
+pub fn collect_uses<'a>(
+    main_items: &[ItemId],
+    defs: &Definitions,
+    body: &dyn Fn(ItemId) -> &'a ItemBody,
+) -> Vec<Use> {
+    let holders: Vec<ItemId> = defs
+        .list
+        .values()
+        .map(|d| d.item)
+        .chain(main_items.iter().copied())
+        .collect();
+    let per_item: HashMap<ItemId, ItemUses> = holders
+        .iter()
+        .map(|&item| (item, item_uses(body(item), defs)))
+        .collect();
+    gather_uses(main_items, defs, &|item| {
+        per_item.get(&item).map_or(&[][..], Vec::as_slice)
+    })
 }
 
 /// A cycle of macros that use each other.

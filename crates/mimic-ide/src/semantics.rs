@@ -12,7 +12,7 @@
 //!                                         └▶ item_code(key)      (equal unless code changes)
 //! item_code, name_table, project_config ─▶ lower_item(key) ─▶ item_body(key)
 //!     (main: part_aligns ◀─ item_body of every part)
-//! item_body ─▶ uses ─▶ recursive_macros
+//! item_body, definitions ─▶ item_uses(key) ─▶ uses ─▶ recursive_macros
 //! item_body, item_summary(used macros), expression_size ─▶ item_layout(key) ─▶ item_summary(key)
 //!     (main: part_summaries ◀─ item_layout of every part)
 //! main_context ◀─ item_body(main)                              (equal unless `main`'s defaults change)
@@ -42,7 +42,7 @@ use mimic_analysis::item::{item_id, item_index};
 use mimic_analysis::layout::{Dependencies, ItemLayout, Summary};
 use mimic_analysis::lower::ExpressionDef;
 use mimic_analysis::lower::LowerContext;
-use mimic_analysis::names::{UseGraph, collect_uses};
+use mimic_analysis::names::{ItemUses, UseGraph, gather_uses};
 use mimic_analysis::params::Align;
 use mimic_analysis::timing::{Timed, Unit};
 use mimic_analysis::{
@@ -218,17 +218,37 @@ pub(crate) struct Uses {
     pub(crate) graph: UseGraph,
 }
 
+/// The uses of definitions in one item: equal unless its uses or the
+/// definitions change.
+#[salsa::tracked(returns(clone))]
+pub(crate) fn item_uses(db: &dyn salsa::Database, file: SourceFile, key: ItemKey) -> Arc<ItemUses> {
+    let body = item_body(db, file, key);
+    Arc::new(mimic_analysis::names::item_uses(
+        &body,
+        &definitions(db, file),
+    ))
+}
+
 /// The uses of a program's definitions.
 #[salsa::tracked(returns(clone))]
 pub(crate) fn uses(db: &dyn salsa::Database, file: SourceFile) -> Arc<Uses> {
     let keys = item_keys(db, file);
     let defs = definitions(db, file);
-    let bodies: Vec<Arc<ItemBody>> = keys
-        .iter()
-        .map(|k| item_body(db, file, k.clone()))
-        .collect();
     let main_items = items_of_kind(&keys, &[ItemKind::Main, ItemKind::Part]);
-    let uses = collect_uses(&main_items, &defs, &|item| &*bodies[item_index(item)]);
+    let holders = defs
+        .list
+        .values()
+        .map(|d| d.item)
+        .chain(main_items.iter().copied());
+    let mut per_item: Vec<Option<Arc<ItemUses>>> = vec![None; keys.len()];
+    for item in holders {
+        per_item[item_index(item)] = Some(item_uses(db, file, keys[item_index(item)].clone()));
+    }
+    let uses = gather_uses(&main_items, &defs, &|item| {
+        per_item[item_index(item)]
+            .as_deref()
+            .map_or(&[][..], Vec::as_slice)
+    });
     let graph = UseGraph::new(&defs, &uses);
     Arc::new(Uses { uses, graph })
 }
