@@ -12,6 +12,7 @@ use mimic_analysis::{ItemKind, ReadError, ReadPolicy};
 
 use crate::db::{self, Database, FileKind, Links, SourceFile, Unread, Workspace, file_kind};
 use crate::disk::DiskRead;
+use crate::drop_later::drop_later;
 use crate::{FileId, Settings};
 
 #[path = "host_links.rs"]
@@ -171,8 +172,9 @@ impl AnalysisHost {
         if file.text(&self.db).as_deref() != Some(text.as_str()) {
             let parts = self.part_slots(file);
             let splice = !self.edits_a_definition(file, edits);
-            file.set_text(&mut self.db).to(Some(Arc::from(text)));
-            file.set_reparsed(&mut self.db).to(parse);
+            // The old text and tree are freed on another thread.
+            drop_later(file.set_text(&mut self.db).to(Some(Arc::from(text))));
+            drop_later(file.set_reparsed(&mut self.db).to(parse));
             file.set_previous_parts(&mut self.db).to(parts);
             if file.splice_parts(&self.db) != splice {
                 file.set_splice_parts(&mut self.db).to(splice);

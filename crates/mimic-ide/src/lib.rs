@@ -40,6 +40,7 @@ mod completion;
 mod db;
 mod diagnostics;
 mod disk;
+mod drop_later;
 mod folding;
 mod format;
 mod host;

@@ -53,6 +53,7 @@ use mimic_analysis::{
 use mimic_syntax::SyntaxNode;
 
 use crate::db::{DbLoader, FileKind, ProjectConfig, SourceFile, file_kind, parse, project_config};
+use crate::drop_later::DroppedLater;
 use crate::item_syntax::{ItemCode, ItemGreen};
 
 /// The items of a program, with their offsets: changes on nearly every
@@ -374,7 +375,7 @@ pub(crate) fn part_fragments(
 /// always, and comparing two programs of 100,000 entries costs as much
 /// as a tenth of making one.
 #[salsa::tracked(returns(clone), no_eq)]
-pub(crate) fn resolved(db: &dyn salsa::Database, file: SourceFile) -> Arc<Timed> {
+pub(crate) fn resolved(db: &dyn salsa::Database, file: SourceFile) -> Resolved {
     let keys = item_keys(db, file);
     let defs = definitions(db, file);
     let config = project_config(db, file);
@@ -401,7 +402,7 @@ pub(crate) fn resolved(db: &dyn salsa::Database, file: SourceFile) -> Arc<Timed>
     };
     let main = items_of_kind(&keys, &[ItemKind::Main]).first().copied();
     let parts = items_of_kind(&keys, &[ItemKind::Part]);
-    Arc::new(assemble::resolve_program(
+    Arc::new(DroppedLater::new(assemble::resolve_program(
         main,
         &parts,
         &|item| Unit {
@@ -411,8 +412,12 @@ pub(crate) fn resolved(db: &dyn salsa::Database, file: SourceFile) -> Arc<Timed>
         &|part, index| fragments.get(part as usize)?.get(index),
         &defs,
         &config.config,
-    ))
+    )))
 }
+
+/// The resolved program, freed on another thread (it is big and replaced
+/// on nearly every edit).
+pub(crate) type Resolved = Arc<DroppedLater<Timed>>;
 
 /// Everything known about one program, placed in its text.
 #[derive(Debug, Default)]
@@ -420,7 +425,7 @@ pub(crate) struct ProgramAnalysis {
     /// Syntax and semantic diagnostics, sorted by range.
     pub(crate) diagnostics: Vec<Diagnostic>,
     /// Pass two: the resolved program.
-    pub(crate) timed: Arc<Timed>,
+    pub(crate) timed: Resolved,
     /// The items with their offsets.
     pub(crate) items: Arc<ItemTree>,
     /// Each item's body, by item.
