@@ -31,7 +31,7 @@ use std::hash::{Hash, Hasher};
 use std::sync::{Mutex, PoisonError};
 
 use mimic_syntax::SyntaxKind::{self, *};
-use rowan::{GreenNode, GreenNodeData, GreenToken, NodeOrToken};
+use rowan::{GreenNode, GreenNodeData, GreenToken, GreenTokenData, NodeOrToken};
 use rustc_hash::{FxBuildHasher, FxHasher};
 
 use crate::body::{ItemBody, NodeKind};
@@ -111,8 +111,8 @@ pub(crate) fn split_main(main: &GreenNodeData) -> Option<Split> {
     }
     let group_index = group_index?;
     let group = main.children().nth(group_index)?.into_node()?;
-    let elements: Vec<Element> = group.children().map(|c| c.to_owned()).collect();
-    let is_token = |e: Option<&Element>, kinds: [SyntaxKind; 2]| {
+    let elements: Vec<ElementRef<'_>> = group.children().collect();
+    let is_token = |e: Option<&ElementRef<'_>>, kinds: [SyntaxKind; 2]| {
         e.and_then(|e| e.as_token())
             .is_some_and(|t| kinds.contains(&kind_of(t.kind())))
     };
@@ -135,13 +135,13 @@ pub(crate) fn split_main(main: &GreenNodeData) -> Option<Split> {
     let placeholder = GreenNode::new(PART.into(), std::iter::empty());
     let skeleton_elements: Vec<Element> = elements[..first]
         .iter()
-        .cloned()
+        .map(|&e| owned(e))
         .chain(
             pieces
                 .iter()
                 .map(|_| NodeOrToken::Node(placeholder.clone())),
         )
-        .chain(elements[last..].iter().cloned())
+        .chain(elements[last..].iter().map(|&e| owned(e)))
         .collect();
     let skeleton_group = GreenNode::new(group.kind(), skeleton_elements);
     let skeleton = GreenNode::new(
@@ -159,52 +159,119 @@ pub(crate) fn split_main(main: &GreenNodeData) -> Option<Split> {
 
 /// Cuts the elements of a group between its brackets into runs; `offset`
 /// is the first element's offset from `main`'s start.
-fn cut(elements: &[Element], kind: rowan::SyntaxKind, mut offset: u32) -> Vec<Piece> {
+fn cut(elements: &[ElementRef<'_>], kind: rowan::SyntaxKind, mut offset: u32) -> Vec<Piece> {
     let mut cache = HASHES.lock().unwrap_or_else(PoisonError::into_inner);
     let hashes: Vec<u64> = elements
         .iter()
         .filter_map(|e| e.as_node().filter(|n| is_action(kind_of(n.kind()))))
-        .map(|node| cache.hash_of(node))
+        .map(|&node| cache.hash_of(node))
         .collect();
     cache.prune(hashes.len());
     drop(cache);
     let ends = cut_points(&hashes);
+    let mut runs = RUNS.lock().unwrap_or_else(PoisonError::into_inner);
     let mut pieces = Vec::new();
-    let mut run: Vec<Element> = Vec::new();
+    let mut run_start = 0usize;
     let mut run_offset = offset;
     let mut action = 0usize;
-    let mut close = |run: &mut Vec<Element>, start: u32| {
+    let mut close = |run: &[ElementRef<'_>], start: u32| {
         let mut identity = FxHasher::default();
-        for element in run.iter() {
-            let address = match element {
-                NodeOrToken::Node(n) => std::ptr::from_ref::<GreenNodeData>(n) as usize,
-                NodeOrToken::Token(t) => std::ptr::from_ref::<rowan::GreenTokenData>(t) as usize,
-            };
-            address.hash(&mut identity);
+        for element in run {
+            address_of(*element).hash(&mut identity);
         }
+        let hash = identity.finish();
+        let green = runs.run(hash, kind, run);
         pieces.push(Piece {
-            green: GreenNode::new(kind, run.drain(..)),
+            green,
             offset: start,
-            hash: identity.finish(),
+            hash,
         });
     };
-    for element in elements {
+    for (i, element) in elements.iter().enumerate() {
         if let NodeOrToken::Node(node) = element
             && is_action(kind_of(node.kind()))
         {
             if action > 0 && ends[action - 1] {
-                close(&mut run, run_offset);
+                close(&elements[run_start..i], run_offset);
+                run_start = i;
                 run_offset = offset;
             }
             action += 1;
         }
         offset += u32::from(element.text_len());
-        run.push(element.clone());
     }
     if action > 0 {
-        close(&mut run, run_offset);
+        close(&elements[run_start..], run_offset);
     }
+    runs.prune(pieces.len());
     pieces
+}
+
+/// An element of a tree, borrowed.
+type ElementRef<'a> = NodeOrToken<&'a GreenNodeData, &'a GreenTokenData>;
+
+/// An element, held.
+fn owned(element: ElementRef<'_>) -> Element {
+    element.to_owned()
+}
+
+/// The address of an element: its identity while the tree is held.
+fn address_of(element: ElementRef<'_>) -> usize {
+    match element {
+        NodeOrToken::Node(n) => std::ptr::from_ref::<GreenNodeData>(n) as usize,
+        NodeOrToken::Token(t) => std::ptr::from_ref::<GreenTokenData>(t) as usize,
+    }
+}
+
+/// The runs made lately, by the hash of their elements' identities: a
+/// run whose elements an edit left alone is the same node as before, so
+/// it is neither built again nor compared but by address.
+struct RunCache {
+    /// Identity hash → the run's node, with the generation that last used it.
+    map: HashMap<u64, (GreenNode, u64), FxBuildHasher>,
+    generation: u64,
+}
+
+static RUNS: Mutex<RunCache> = Mutex::new(RunCache {
+    map: HashMap::with_hasher(FxBuildHasher),
+    generation: 0,
+});
+
+impl RunCache {
+    /// The node of kind `kind` holding `elements`: the one made before
+    /// if it holds exactly these, else a new one.
+    fn run(
+        &mut self,
+        hash: u64,
+        kind: rowan::SyntaxKind,
+        elements: &[ElementRef<'_>],
+    ) -> GreenNode {
+        let generation = self.generation;
+        if let Some((green, used)) = self.map.get_mut(&hash)
+            && green.kind() == kind
+            && green.children().len() == elements.len()
+            && green
+                .children()
+                .zip(elements)
+                .all(|(held, &element)| address_of(held) == address_of(element))
+        {
+            *used = generation;
+            return green.clone();
+        }
+        let green = GreenNode::new(kind, elements.iter().map(|&e| owned(e)));
+        self.map.insert(hash, (green.clone(), generation));
+        green
+    }
+
+    /// Ends a generation; forgets the runs not used lately once the cache
+    /// holds many more than one tree uses.
+    fn prune(&mut self, used: usize) {
+        if self.map.len() > 2 * used + 1024 {
+            let generation = self.generation;
+            self.map.retain(|_, entry| entry.1 == generation);
+        }
+        self.generation += 1;
+    }
 }
 
 /// For the code hashes of a group's actions, whether a run ends after
@@ -274,13 +341,13 @@ static HASHES: Mutex<HashCache> = Mutex::new(HashCache {
 });
 
 impl HashCache {
-    fn hash_of(&mut self, node: &GreenNode) -> u64 {
+    fn hash_of(&mut self, node: &GreenNodeData) -> u64 {
         let generation = self.generation;
         let key = std::ptr::from_ref::<GreenNodeData>(node) as usize;
         let entry = self
             .map
             .entry(key)
-            .or_insert_with(|| (node.clone(), code_hash(node), generation));
+            .or_insert_with(|| (node.to_owned(), code_hash(node), generation));
         entry.2 = generation;
         entry.1
     }
