@@ -49,6 +49,7 @@ pub const WINDOW: usize = 4;
 pub const REACH: usize = 24;
 
 /// One run of `main`'s actions, as an item's tree.
+#[derive(Clone)]
 pub(crate) struct Piece {
     /// A node of the kind of `main`'s group, holding the run's elements.
     pub(crate) green: GreenNode,
@@ -60,6 +61,7 @@ pub(crate) struct Piece {
 }
 
 /// `main` cut into its skeleton and its runs.
+#[derive(Clone)]
 pub(crate) struct Split {
     /// `main`'s tree with every run replaced by an empty `PART` node.
     pub(crate) skeleton: GreenNode,
@@ -96,8 +98,38 @@ fn is_action(kind: SyntaxKind) -> bool {
     matches!(kind, NAMED_ACTION | KEYFRAME_ACTION | GROUP_ACTION)
 }
 
-/// Cuts the `MAIN` node `main`; `None` when its group has no action.
+/// Cuts the `MAIN` node `main`; `None` when its group has no action. The
+/// last few `main`s cut are kept with their cuts: an edit outside `main`
+/// leaves its node alone, and then its cut is not made again.
 pub(crate) fn split_main(main: &GreenNodeData) -> Option<Split> {
+    let address = std::ptr::from_ref::<GreenNodeData>(main) as usize;
+    let mut recent = RECENT_SPLITS.lock().unwrap_or_else(PoisonError::into_inner);
+    if let Some(at) = recent
+        .iter()
+        .position(|(node, _)| std::ptr::from_ref::<GreenNodeData>(node) as usize == address)
+    {
+        let entry = recent.remove(at);
+        let split = entry.1.clone();
+        recent.insert(0, entry);
+        return split;
+    }
+    drop(recent);
+    let split = split_group(main);
+    let mut recent = RECENT_SPLITS.lock().unwrap_or_else(PoisonError::into_inner);
+    recent.insert(0, (main.to_owned(), split.clone()));
+    recent.truncate(RECENT);
+    split
+}
+
+/// How many `main`s [`split_main`] keeps the cuts of.
+const RECENT: usize = 4;
+
+/// The `main`s cut lately (held, so that an address stays their own),
+/// the latest first.
+static RECENT_SPLITS: Mutex<Vec<(GreenNode, Option<Split>)>> = Mutex::new(Vec::new());
+
+/// Cuts `main`'s group (see [`split_main`]).
+fn split_group(main: &GreenNodeData) -> Option<Split> {
     let mut group_offset = 0u32;
     let mut group_index = None;
     for (i, child) in main.children().enumerate() {
@@ -430,6 +462,35 @@ mod tests {
         // The skeleton keeps `main`'s own tokens and nothing of the runs.
         let skeleton = mimic_syntax::SyntaxNode::new_root(split.skeleton.clone()).to_string();
         assert_eq!(skeleton, "main <left=1> {}\n".trim_end());
+    }
+
+    #[test]
+    fn a_main_cut_again_gets_the_same_runs_and_another_main_its_own() {
+        let first_text = program(200);
+        let other_text = program(150);
+        let first = split_main(&main_of(&first_text)).expect("actions");
+        let main = main_of(&first_text);
+        let cut = split_main(&main).expect("actions");
+        let other = split_main(&main_of(&other_text)).expect("actions");
+        let again = split_main(&main).expect("actions");
+        let nodes = |split: &Split| -> Vec<usize> {
+            split
+                .pieces
+                .iter()
+                .map(|p| std::ptr::from_ref::<GreenNodeData>(&p.green) as usize)
+                .collect()
+        };
+        assert_eq!(nodes(&cut), nodes(&again));
+        let length = |split: &Split| -> u32 {
+            split
+                .pieces
+                .iter()
+                .map(|p| u32::from(p.green.text_len()))
+                .sum()
+        };
+        assert_eq!(length(&again), length(&first));
+        assert_eq!(nodes(&first).len(), nodes(&again).len());
+        assert!(length(&other) < length(&first));
     }
 
     #[test]
