@@ -143,8 +143,8 @@ pub fn check_program(
     let bound: f64 = members
         .values()
         .map(|ids| {
-            let actions: Vec<&AtomicAction> = ids.iter().map(|&i| &program.actions[i]).collect();
-            upper_bound(&actions, program.duration, options.rate)
+            let actions = ids.iter().map(|&i| &program.actions[i]);
+            upper_bound(actions, program.duration, options.rate)
         })
         .sum();
     let limit = options.max_samples as f64;

@@ -166,10 +166,14 @@ impl Instants {
 /// An upper bound of the number of sample instants of the track of
 /// `actions`, computed without generating any: enough to know that most
 /// outputs are within the sample limit.
-pub fn upper_bound(actions: &[&AtomicAction], duration: Time, rate: Ratio) -> f64 {
+pub fn upper_bound<'a>(
+    actions: impl IntoIterator<Item = &'a AtomicAction>,
+    duration: Time,
+    rate: Ratio,
+) -> f64 {
     let frames = rate.steps_within(duration, 1) + 2.0;
     let per_action: f64 = actions
-        .iter()
+        .into_iter()
         .map(|action| match &action.curve {
             Curve::Oscillation { frequency, .. } => {
                 let span = action
@@ -489,7 +493,7 @@ mod tests {
         let rate = Ratio::new(7, 2).unwrap();
         let duration = Time::from_secs(3);
         let count = Instants::new([&osc], duration, rate).count() as f64;
-        let bound = upper_bound(&[&osc], duration, rate);
+        let bound = upper_bound([&osc], duration, rate);
         assert!(count <= bound && bound <= count + 12.0, "{count} {bound}");
     }
 

@@ -188,7 +188,7 @@ pub fn compile(program: &ResolvedProgram, options: &Options) -> Result<Tracks, T
         .collect();
     let bound: f64 = track_actions
         .iter()
-        .map(|actions| instants::upper_bound(actions, duration, options.rate))
+        .map(|actions| instants::upper_bound(actions.iter().copied(), duration, options.rate))
         .sum();
     if bound > options.max_samples as f64 {
         let lazy: Vec<Instants> = track_actions
