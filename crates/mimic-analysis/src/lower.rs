@@ -220,21 +220,22 @@ impl Lowerer<'_> {
     /// `main`'s group `root` (lowered from the skeleton, so without
     /// actions) gets a stand-in for each root of each of its parts.
     fn stand_in_for_parts(&mut self, root: NodeId) {
-        let mut stand_ins = Vec::new();
+        // Made at once, so that the arena grows once for 10,000 of them.
+        let count = self.cx.parts.iter().map(|aligns| aligns.len()).sum();
+        let mut nodes = Vec::with_capacity(count);
         for (part, aligns) in self.cx.parts.iter().enumerate() {
-            for (index, &align) in aligns.iter().enumerate() {
-                stand_ins.push(self.out.body.nodes.alloc(Node {
-                    kind: NodeKind::Part {
-                        part: part as u32,
-                        index: index as u32,
-                    },
-                    params: Params {
-                        align,
-                        ..Params::default()
-                    },
-                }));
-            }
+            nodes.extend(aligns.iter().enumerate().map(|(index, &align)| Node {
+                kind: NodeKind::Part {
+                    part: part as u32,
+                    index: index as u32,
+                },
+                params: Params {
+                    align,
+                    ..Params::default()
+                },
+            }));
         }
+        let stand_ins = self.out.body.nodes.alloc_many(nodes);
         if let NodeKind::Group { children, .. } = &mut self.out.body.nodes[root].kind {
             children.extend(stand_ins);
         }
