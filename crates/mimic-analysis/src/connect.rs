@@ -27,9 +27,10 @@ pub fn resolve_levels(
         }
     }
     let rests: Vec<f64> = groups.iter().map(|(name, _)| rest_of(name)).collect();
-    // The next action of each connecting fade, and whether an action is
-    // one; empty when no fade connects.
-    let mut nexts: Vec<Option<usize>> = Vec::new();
+    // The next action of each connecting fade, with its start level and
+    // activation (read before any level changes), and whether an action
+    // is one; empty when no fade connects.
+    let mut nexts: Vec<Option<(usize, f64, Time)>> = Vec::new();
     let mut targets: Vec<bool> = Vec::new();
     let mut without_next = Vec::new();
     for (_, ids) in groups {
@@ -69,7 +70,8 @@ pub fn resolve_levels(
                 .find(|&c| c != i)
             {
                 Some(next) => {
-                    nexts[i] = Some(next);
+                    let level = actions[next].start_level();
+                    nexts[i] = Some((next, level, actions[next].activation()));
                     targets[next] = true;
                 }
                 None => without_next.push(i),
@@ -92,22 +94,9 @@ pub fn resolve_levels(
             .with_help("remove `connect`, or add an action on the same parameter after it")
         })
         .collect();
-    // The level and activation of each next action, before any changes.
-    let next_of: Vec<Option<(usize, f64, Time)>> = nexts
-        .iter()
-        .map(|next| {
-            next.map(|n| {
-                (
-                    n,
-                    program.actions[n].start_level(),
-                    program.actions[n].activation(),
-                )
-            })
-        })
-        .collect();
     for (i, action) in program.actions.iter_mut().enumerate() {
         let rest = rests[group_of[i]];
-        let next_of = next_of.get(i).copied().flatten();
+        let next_of = nexts.get(i).copied().flatten();
         let duration = action.duration();
         let start = action.start;
         action.active = match &mut action.curve {
