@@ -4,6 +4,7 @@
 //! items, uses are nodes; the source map places them.
 
 use std::collections::{BTreeMap, HashMap};
+use std::sync::Arc;
 
 use la_arena::{Arena, Idx};
 
@@ -140,7 +141,7 @@ pub struct Use {
 
 /// The uses of definitions in one body: each use's node and the
 /// definition it names.
-pub type ItemUses = Vec<(NodeId, DefId)>;
+pub type ItemUses = Arc<[(NodeId, DefId)]>;
 
 /// The [`ItemUses`] of a body (uses of undefined names left out).
 pub fn item_uses(body: &ItemBody, defs: &Definitions) -> ItemUses {
@@ -156,10 +157,10 @@ pub fn item_uses(body: &ItemBody, defs: &Definitions) -> ItemUses {
 /// Every use of a definition: the bodies of the definitions in source
 /// order, then `main`'s (`main_items`: the item `main`, then its parts).
 /// `uses_of` gives the [`item_uses`] of an item.
-pub fn gather_uses<'a>(
+pub fn gather_uses(
     main_items: &[ItemId],
     defs: &Definitions,
-    uses_of: &dyn Fn(ItemId) -> &'a [(NodeId, DefId)],
+    uses_of: &dyn Fn(ItemId) -> ItemUses,
 ) -> Vec<Use> {
     let holders = defs
         .list
@@ -184,19 +185,7 @@ pub fn collect_uses<'a>(
     defs: &Definitions,
     body: &dyn Fn(ItemId) -> &'a ItemBody,
 ) -> Vec<Use> {
-    let holders: Vec<ItemId> = defs
-        .list
-        .values()
-        .map(|d| d.item)
-        .chain(main_items.iter().copied())
-        .collect();
-    let per_item: HashMap<ItemId, ItemUses> = holders
-        .iter()
-        .map(|&item| (item, item_uses(body(item), defs)))
-        .collect();
-    gather_uses(main_items, defs, &|item| {
-        per_item.get(&item).map_or(&[][..], Vec::as_slice)
-    })
+    gather_uses(main_items, defs, &|item| item_uses(body(item), defs))
 }
 
 /// A cycle of macros that use each other.

@@ -222,12 +222,9 @@ pub(crate) struct Uses {
 /// The uses of definitions in one item: equal unless its uses or the
 /// definitions change.
 #[salsa::tracked(returns(clone))]
-pub(crate) fn item_uses(db: &dyn salsa::Database, file: SourceFile, key: ItemKey) -> Arc<ItemUses> {
+pub(crate) fn item_uses(db: &dyn salsa::Database, file: SourceFile, key: ItemKey) -> ItemUses {
     let body = item_body(db, file, key);
-    Arc::new(mimic_analysis::names::item_uses(
-        &body,
-        &definitions(db, file),
-    ))
+    mimic_analysis::names::item_uses(&body, &definitions(db, file))
 }
 
 /// The uses of a program's definitions.
@@ -236,19 +233,8 @@ pub(crate) fn uses(db: &dyn salsa::Database, file: SourceFile) -> Arc<Uses> {
     let keys = item_keys(db, file);
     let defs = definitions(db, file);
     let main_items = items_of_kind(&keys, &[ItemKind::Main, ItemKind::Part]);
-    let holders = defs
-        .list
-        .values()
-        .map(|d| d.item)
-        .chain(main_items.iter().copied());
-    let mut per_item: Vec<Option<Arc<ItemUses>>> = vec![None; keys.len()];
-    for item in holders {
-        per_item[item_index(item)] = Some(item_uses(db, file, keys[item_index(item)].clone()));
-    }
     let uses = gather_uses(&main_items, &defs, &|item| {
-        per_item[item_index(item)]
-            .as_deref()
-            .map_or(&[][..], Vec::as_slice)
+        item_uses(db, file, keys[item_index(item)].clone())
     });
     let graph = UseGraph::new(&defs, &uses);
     Arc::new(Uses { uses, graph })
